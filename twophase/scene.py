@@ -1,0 +1,269 @@
+"""The scene: everything that defines a run, as validated, immutable objects. SI units throughout.
+
+A scene names the phases it needs (``phases = ("solids",)``, ``("fluid",)`` or both); only those are
+built. Each part checks its own values when it is made and raises :class:`InputError` naming the
+parameter and its valid range, so a scene that exists is a scene that can run.
+
+The physics packages read the scene; the scene knows nothing of them.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from .errors import InputError, check_range
+from .grid import StaggeredGrid
+
+PHASES = ("solids", "fluid")
+STRESS_MODELS = ("srivastava-sundaresan", "critical-state")
+N_RULES = ("fixed", "mfix")
+WALL_KINDS = ("free-slip", "no-slip", "friction", "inflow", "outflow", "periodic")
+SIDES = ("left", "right", "bottom", "top")
+
+
+def _choice(name, value, options):
+    if value not in options:
+        raise InputError(f"{name} = {value!r} is not valid: choose one of {', '.join(options)}")
+    return value
+
+
+@dataclass(frozen=True)
+class Domain:
+    """The rectangle [0, length_x] x [0, length_y] (m) meshed with square cells of side dx (m)."""
+
+    length_x: float = 1.0
+    length_y: float = 1.0
+    dx: float = 0.05
+
+    def __post_init__(self):
+        check_range("domain.length_x", self.length_x, 0, None, lo_open=True, unit="m")
+        check_range("domain.length_y", self.length_y, 0, None, lo_open=True, unit="m")
+        check_range("domain.dx", self.dx, 0, min(self.length_x, self.length_y), lo_open=True, unit="m")
+        try:
+            self.grid()
+        except ValueError as err:
+            raise InputError(str(err)) from None
+
+    def grid(self) -> StaggeredGrid:
+        """The staggered grid of this domain."""
+        return StaggeredGrid.from_extent(self.length_x, self.length_y, self.dx)
+
+
+@dataclass(frozen=True)
+class GranularMaterial:
+    """A bulk granular solid obeying the frictional stress model (equations.md section 3).
+
+    density      rho_s, the density of the solid material itself (kg/m^3), not the bulk density
+    phi_deg      angle of internal friction phi (degrees), 0 < phi < 90
+    stress_model "srivastava-sundaresan" (report eq. 5-7) or "critical-state" (Schaeffer: p = p_c)
+    n            the envelope-shape exponent of eq. 6-7, n > 1 (used with n_rule = "fixed")
+    n_rule       "fixed": one n throughout (the report); "mfix": n = sqrt(3)/(2 sin phi) where the
+                 material dilates and 1.03 where it compacts (MFIX FRICTION_PRINCETON)
+    nu_min       solids fraction below which the material carries no stress
+    nu_max       maximum packing, where p_c diverges; 0 <= nu_min < nu_max < 1
+    C            critical-pressure scale of eq. 5 (Pa), C = c' rho_s g L in the report; C >= 0
+    delta_min    floor of the strain-rate norm Delta (1/s) where a formula needs one, > 0
+    tension_cutoff  cap A so that no principal stress is tensile (report section 2.1)
+    """
+
+    density: float = 2650.0
+    phi_deg: float = 30.0
+    stress_model: str = "srivastava-sundaresan"
+    n: float = 5.0
+    n_rule: str = "fixed"
+    nu_min: float = 0.4
+    nu_max: float = 0.64
+    C: float = 1.0e4
+    delta_min: float = 1.0e-6
+    tension_cutoff: bool = True
+
+    def __post_init__(self):
+        check_range("solids.density", self.density, 0, None, lo_open=True, unit="kg/m^3")
+        check_range("solids.phi_deg", self.phi_deg, 0, 90, lo_open=True, hi_open=True, unit="deg")
+        _choice("solids.stress_model", self.stress_model, STRESS_MODELS)
+        check_range("solids.n", self.n, 1, None, lo_open=True)
+        _choice("solids.n_rule", self.n_rule, N_RULES)
+        check_range("solids.nu_min", self.nu_min, 0, 1, hi_open=True)
+        check_range("solids.nu_max", self.nu_max, self.nu_min, 1, lo_open=True, hi_open=True)
+        check_range("solids.C", self.C, 0, None, unit="Pa")
+        check_range("solids.delta_min", self.delta_min, 0, None, lo_open=True, unit="1/s")
+        if not isinstance(self.tension_cutoff, bool):
+            raise InputError(f"solids.tension_cutoff must be true or false, got {self.tension_cutoff!r}")
+
+    @property
+    def phi(self) -> float:
+        """Friction angle in radians."""
+        return math.radians(self.phi_deg)
+
+
+@dataclass(frozen=True)
+class FluidMaterial:
+    """A Newtonian liquid: density (kg/m^3) and dynamic viscosity (Pa s)."""
+
+    density: float = 1000.0
+    viscosity: float = 1.0e-3
+
+    def __post_init__(self):
+        check_range("fluid.density", self.density, 0, None, lo_open=True, unit="kg/m^3")
+        check_range("fluid.viscosity", self.viscosity, 0, None, unit="Pa s")
+
+
+@dataclass(frozen=True)
+class Wall:
+    """One side of the domain.
+
+    kind            free-slip | no-slip | friction (Coulomb, angle friction_deg) for the solids;
+                    no-slip | free-slip | inflow | outflow (fixed pressure) | periodic for the fluid
+    friction_deg    wall friction angle delta (degrees), 0 <= delta < 90, for kind = "friction"
+    velocity        the wall's prescribed velocity history: rows (t s, v_x m/s, v_y m/s), linear in
+                    between and held after the last row; empty means at rest. For the fluid's
+                    inflow it is the inflow velocity; a moving lid is a no-slip wall with velocity.
+    apertures       intervals (start m, end m) along the wall, measured from its lower/left end,
+                    through which solids leave the domain (outflow)
+    """
+
+    kind: str = "free-slip"
+    friction_deg: float = 0.0
+    velocity: tuple = ()
+    apertures: tuple = ()
+
+    def __post_init__(self):
+        _choice("wall.kind", self.kind, WALL_KINDS)
+        check_range("wall.friction_deg", self.friction_deg, 0, 90, hi_open=True, unit="deg")
+        rows = tuple(tuple(float(v) for v in row) for row in self.velocity)
+        if any(len(r) != 3 for r in rows):
+            raise InputError("wall.velocity rows must be (t, v_x, v_y) triples (s, m/s, m/s)")
+        if any(b[0] <= a[0] for a, b in zip(rows, rows[1:])):
+            raise InputError("wall.velocity times must increase from row to row")
+        object.__setattr__(self, "velocity", rows)
+        gaps = tuple(tuple(float(v) for v in g) for g in self.apertures)
+        if any(len(g) != 2 or not (g[1] > g[0]) for g in gaps):
+            raise InputError("wall.apertures must be (start, end) pairs with end > start (m)")
+        object.__setattr__(self, "apertures", gaps)
+
+    def velocity_at(self, t: float) -> tuple[float, float]:
+        """The prescribed wall velocity (m/s) at time t (s)."""
+        rows = self.velocity
+        if not rows:
+            return (0.0, 0.0)
+        if t <= rows[0][0]:
+            return rows[0][1], rows[0][2]
+        for a, b in zip(rows, rows[1:]):
+            if t <= b[0]:
+                w = (t - a[0]) / (b[0] - a[0])
+                return a[1] + w * (b[1] - a[1]), a[2] + w * (b[2] - a[2])
+        return rows[-1][1], rows[-1][2]
+
+
+@dataclass(frozen=True)
+class Boundaries:
+    """The four sides of the rectangular domain."""
+
+    left: Wall = field(default_factory=Wall)
+    right: Wall = field(default_factory=Wall)
+    bottom: Wall = field(default_factory=Wall)
+    top: Wall = field(default_factory=Wall)
+
+    def __post_init__(self):
+        for a, b in (("left", "right"), ("bottom", "top")):
+            pa, pb = getattr(self, a).kind == "periodic", getattr(self, b).kind == "periodic"
+            if pa != pb:
+                raise InputError(f"boundaries.{a} and boundaries.{b} must both be periodic or neither")
+
+    def side(self, name: str) -> Wall:
+        return getattr(self, _choice("side", name, SIDES))
+
+
+@dataclass(frozen=True)
+class Block:
+    """A rectangle [x0, x1] x [y0, y1] (m) initially filled with solids at fraction nu, moving at
+    velocity (v_x, v_y) (m/s)."""
+
+    x0: float = 0.0
+    x1: float = 1.0
+    y0: float = 0.0
+    y1: float = 1.0
+    nu: float = 0.55
+    velocity: tuple = (0.0, 0.0)
+
+    def __post_init__(self):
+        if not (self.x1 > self.x0 and self.y1 > self.y0):
+            raise InputError(f"block must have x1 > x0 and y1 > y0, got x: {self.x0}..{self.x1}, y: {self.y0}..{self.y1}")
+        check_range("block.nu", self.nu, 0, 1, lo_open=True, hi_open=True)
+        vel = tuple(float(v) for v in self.velocity)
+        if len(vel) != 2:
+            raise InputError("block.velocity must be (v_x, v_y) in m/s")
+        object.__setattr__(self, "velocity", vel)
+
+
+@dataclass(frozen=True)
+class TimeControl:
+    """end_time (s); dt (s) fixed step, or 0 for the adaptive step limited by cfl; output_interval (s)
+    between outputs; checkpoint_interval (s), 0 for none; seed of any random choice."""
+
+    end_time: float = 1.0
+    dt: float = 0.0
+    cfl: float = 0.5
+    output_interval: float = 0.1
+    checkpoint_interval: float = 0.0
+    seed: int = 0
+
+    def __post_init__(self):
+        check_range("time.end_time", self.end_time, 0, None, lo_open=True, unit="s")
+        check_range("time.dt", self.dt, 0, self.end_time, unit="s")
+        check_range("time.cfl", self.cfl, 0, 1, lo_open=True)
+        check_range("time.output_interval", self.output_interval, 0, None, lo_open=True, unit="s")
+        check_range("time.checkpoint_interval", self.checkpoint_interval, 0, None, unit="s")
+        if int(self.seed) != self.seed or self.seed < 0:
+            raise InputError(f"time.seed must be a non-negative integer, got {self.seed!r}")
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A complete run description.
+
+    phases              the phases to build, a subset of ("solids", "fluid")
+    gravity             (g_x, g_y) in m/s^2
+    solids, fluid       the materials of the phases named (None for a phase not present)
+    blocks              initial solids regions
+    particles_per_cell  solids particles seeded per cell side (k gives k x k per cell)
+    """
+
+    name: str = "scene"
+    phases: tuple = ("solids",)
+    domain: Domain = field(default_factory=Domain)
+    gravity: tuple = (0.0, -9.81)
+    solids: GranularMaterial | None = None
+    fluid: FluidMaterial | None = None
+    boundaries: Boundaries = field(default_factory=Boundaries)
+    blocks: tuple = ()
+    particles_per_cell: int = 2
+    time: TimeControl = field(default_factory=TimeControl)
+
+    def __post_init__(self):
+        phases = tuple(self.phases)
+        if not phases:
+            raise InputError(f"phases must name at least one of {', '.join(PHASES)}")
+        for p in phases:
+            _choice("phases", p, PHASES)
+        if len(set(phases)) != len(phases):
+            raise InputError(f"phases lists a phase twice: {phases}")
+        object.__setattr__(self, "phases", phases)
+        g = tuple(float(v) for v in self.gravity)
+        if len(g) != 2 or not all(math.isfinite(v) for v in g):
+            raise InputError(f"gravity must be (g_x, g_y) in m/s^2, got {self.gravity!r}")
+        object.__setattr__(self, "gravity", g)
+        if "solids" in phases and self.solids is None:
+            raise InputError("phases names solids but the scene has no [solids] material")
+        if "fluid" in phases and self.fluid is None:
+            raise InputError("phases names fluid but the scene has no [fluid] material")
+        object.__setattr__(self, "blocks", tuple(self.blocks))
+        if int(self.particles_per_cell) != self.particles_per_cell or not 1 <= self.particles_per_cell <= 6:
+            raise InputError(f"particles_per_cell = {self.particles_per_cell!r} is out of range: valid 1..6 (per cell side)")
+
+    def has(self, phase: str) -> bool:
+        """True when the scene names ``phase``."""
+        return phase in self.phases
+
+    def grid(self) -> StaggeredGrid:
+        return self.domain.grid()
