@@ -236,7 +236,7 @@ class Scene:
     solids: GranularMaterial | None = None
     fluid: FluidMaterial | None = None
     boundaries: Boundaries = field(default_factory=Boundaries)
-    blocks: tuple = ()
+    blocks: tuple[Block, ...] = ()
     particles_per_cell: int = 2
     time: TimeControl = field(default_factory=TimeControl)
 
