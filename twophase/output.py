@@ -1,0 +1,333 @@
+"""The run file: one HDF5 file per run, with an XDMF sidecar that ParaView opens directly.
+
+Layout of ``<run>.h5`` (times in s, lengths in m)::
+
+    /                       attributes: format = "twophase-run", format_version, twophase_version,
+                            status (running | finished | blow-up), message, seed, scene_toml (the
+                            whole scene as TOML text), scene.<dotted key> (every scene parameter,
+                            e.g. scene.domain.dx, scene.blocks[0].nu), plus what the caller adds
+                            (the case runner adds case, settings_toml and settings.<name>)
+    /grid                   attributes nx, ny, dx, x0, y0
+    /grid/x_centres, y_centres, x_faces, y_faces     1-D coordinates, stored once
+    /grid/node_xy, u_xy, v_xy                        (N, 2) point coordinates of the node, u-face and
+                                                     v-face points, flattened in [i, j] order (XDMF)
+    /series/time            output times, one entry per completed output (resizable)
+    /series/step, dt        step count, and the largest step (s) since the previous output
+    /series/<name>          every diagnostic and extra series, same length as /series/time
+    /fields/<name>          attributes location (cell | u | v | node) and units
+    /fields/<name>/<k>      the field at output k (k zero-padded to 6 digits, attribute time),
+                            indexed [i, j] exactly as in memory (grid.py): shape grid.shape(location)
+    /checkpoints/<k>        one group per checkpoint (k zero-padded): the arrays of
+                            model.get_state(); attributes time, step, n_outputs (outputs written
+                            before it), rng_state (JSON of the numpy bit generator, when the model
+                            has one in ``model.rng``) and complete (set last)
+
+``<run>.xdmf`` lists every completed output time as a temporal collection per mesh: ``cells`` (a
+2-D structured mesh through the cell corners; cell fields are Cell-centred, node fields
+Node-centred on it), ``u_faces`` and ``v_faces`` (meshes through the face points, with the face
+fields Node-centred). It names only datasets that exist.
+
+Crash safety: the file is flushed after every output and every checkpoint, and the XDMF is rewritten
+atomically (temporary file + rename) after the flush, so a run killed at any moment leaves a file
+with every completed output and an XDMF that names only what is in it.
+"""
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from xml.sax.saxutils import escape, quoteattr
+
+import h5py
+import numpy as np
+
+from .errors import InputError
+from .grid import StaggeredGrid
+from .scene import Scene
+
+FORMAT = "twophase-run"
+FORMAT_VERSION = 1
+_PAD = 6  # digits of the output and checkpoint indices in dataset names
+
+
+def key(index: int) -> str:
+    """The dataset name of output or checkpoint ``index``: 000042."""
+    return f"{index:0{_PAD}d}"
+
+
+def attribute_value(value):
+    """A plain value (str, number, bool, list) as something h5py stores as an attribute."""
+    if isinstance(value, str):
+        return value
+    if isinstance(value, (list, tuple)):
+        try:
+            arr = np.asarray(value, dtype=np.float64) if len(value) else np.zeros(0)
+            return arr
+        except (TypeError, ValueError):
+            return json.dumps(value)
+    return value
+
+
+@dataclass(frozen=True)
+class Checkpoint:
+    """A checkpoint read back from a run file."""
+
+    index: int
+    time: float
+    step: int
+    n_outputs: int
+    state: dict
+    rng_state: str | None
+
+
+class Output:
+    """Writes the run file ``path`` (``.h5``) and its XDMF sidecar (same name, ``.xdmf``).
+
+    ``attrs`` are extra root attributes (plain values) recorded with the scene.
+    """
+
+    def __init__(self, path, attrs: dict | None = None):
+        self.path = Path(path)
+        if self.path.suffix != ".h5":
+            self.path = self.path.with_name(self.path.name + ".h5")
+        self.xdmf_path = self.path.with_suffix(".xdmf")
+        self.attrs = dict(attrs or {})
+        self.file: h5py.File | None = None
+        self.grid: StaggeredGrid | None = None
+
+    # --- opening ---------------------------------------------------------------------------
+    def create(self, scene: Scene, version: str = "") -> None:
+        """Start a new file (replacing any old one) with the scene, the grid and the attributes."""
+        from .scene_io import dump_scene_toml, flatten, scene_to_dict
+
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            self.file = h5py.File(self.path, "w")
+        except OSError as err:
+            raise InputError(f"cannot write {self.path}: {err}") from None
+        f = self.file
+        f.attrs["format"] = FORMAT
+        f.attrs["format_version"] = FORMAT_VERSION
+        f.attrs["twophase_version"] = version
+        f.attrs["status"] = "running"
+        f.attrs["message"] = ""
+        f.attrs["seed"] = int(scene.time.seed)
+        f.attrs["scene_toml"] = dump_scene_toml(scene)
+        for k, v in flatten(scene_to_dict(scene)).items():
+            f.attrs[f"scene.{k}"] = attribute_value(v)
+        for k, v in self.attrs.items():
+            f.attrs[k] = attribute_value(v)
+        self.grid = grid = scene.grid()
+        g = f.create_group("grid")
+        for name in ("nx", "ny"):
+            g.attrs[name] = int(getattr(grid, name))
+        for name in ("dx", "x0", "y0"):
+            g.attrs[name] = float(getattr(grid, name))
+        for name in ("x_centres", "y_centres", "x_faces", "y_faces"):
+            g[name] = getattr(grid, name)
+        for loc in ("node", "u", "v"):
+            X, Y = grid.coordinates(loc)
+            g[f"{loc}_xy"] = np.stack([X.ravel(), Y.ravel()], axis=1)
+        f.create_group("series")
+        f.create_group("fields")
+        f.create_group("checkpoints")
+        self.flush()
+
+    def resume(self, checkpoint: int = -1) -> Checkpoint:
+        """Reopen an existing file to continue from one of its checkpoints (default: the last
+        complete one). Outputs and checkpoints after it are removed: the continued run writes them
+        again."""
+        if not self.path.exists():
+            raise InputError(f"no such file: {self.path}")
+        try:
+            self.file = h5py.File(self.path, "a")
+        except OSError as err:
+            raise InputError(f"cannot open {self.path} to continue it: {err}") from None
+        f = self.file
+        if f.attrs.get("format") != FORMAT:
+            self.close()
+            raise InputError(f"{self.path} is not a twophase run file")
+        g = f["grid"]
+        self.grid = StaggeredGrid(int(g.attrs["nx"]), int(g.attrs["ny"]), float(g.attrs["dx"]),
+                                  float(g.attrs["x0"]), float(g.attrs["y0"]))
+        done = complete_checkpoints(f)
+        if not done:
+            self.close()
+            raise InputError(f"{self.path} holds no complete checkpoint to continue from")
+        try:
+            index = done[checkpoint]
+        except IndexError:
+            self.close()
+            raise InputError(f"{self.path} has checkpoints 0..{len(done) - 1}, not {checkpoint}") from None
+        cp = read_checkpoint(f, index)
+        for k in list(f["checkpoints"]):
+            if int(k) > index:
+                del f["checkpoints"][k]
+        for name in f["series"]:
+            f["series"][name].resize((cp.n_outputs,))
+        for name in list(f["fields"]):
+            for k in list(f["fields"][name]):
+                if int(k) >= cp.n_outputs:
+                    del f["fields"][name][k]
+        f.attrs["status"] = "running"
+        f.attrs["message"] = ""
+        self.flush()
+        self.write_xdmf()
+        return cp
+
+    # --- writing ---------------------------------------------------------------------------
+    @property
+    def n_outputs(self) -> int:
+        """Number of completed outputs in the file."""
+        s = self.file["series"]
+        return int(s["time"].shape[0]) if "time" in s else 0
+
+    def write_output(self, series: dict, fields: dict) -> int:
+        """Append one output: ``series`` (name -> float, including "time") and ``fields``
+        (name -> Field). Returns the output index. The file is flushed and the XDMF rewritten."""
+        f = self.file
+        k = self.n_outputs
+        t = float(series["time"])
+        for name, fld in fields.items():
+            data = np.asarray(fld.data)
+            expect = self.grid.shape(fld.location)
+            if data.shape[:2] != expect:
+                raise ValueError(f"field {name!r} at {fld.location!r} has shape {data.shape}, expected {expect}")
+            grp = f["fields"].require_group(name)
+            grp.attrs["location"] = fld.location
+            grp.attrs["units"] = fld.units
+            if key(k) in grp:
+                del grp[key(k)]
+            ds = grp.create_dataset(key(k), data=data)
+            ds.attrs["time"] = t
+        s = f["series"]
+        names = list(series)
+        if k > 0:
+            missing = set(s) ^ set(names)
+            if missing:
+                raise ValueError(f"the series changed between outputs: {sorted(missing)}")
+        # time last: an output counts as complete once its time is appended
+        for name in [n for n in names if n != "time"] + ["time"]:
+            if name not in s:
+                s.create_dataset(name, shape=(0,), maxshape=(None,), dtype=np.float64, chunks=(256,))
+            ds = s[name]
+            ds.resize((k + 1,))
+            ds[k] = float(series[name])
+        self.flush()
+        self.write_xdmf()
+        return k
+
+    def write_checkpoint(self, time: float, step: int, n_outputs: int, state: dict,
+                         rng_state: str | None = None) -> int:
+        """Store a state to continue from; returns the checkpoint index."""
+        cps = self.file["checkpoints"]
+        k = max((int(x) for x in cps), default=-1) + 1
+        g = cps.create_group(key(k))
+        for name, arr in state.items():
+            g.create_dataset(name, data=np.asarray(arr))
+        g.attrs["time"] = float(time)
+        g.attrs["step"] = int(step)
+        g.attrs["n_outputs"] = int(n_outputs)
+        if rng_state is not None:
+            g.attrs["rng_state"] = rng_state
+        g.attrs["complete"] = True
+        self.flush()
+        return k
+
+    def set_status(self, status: str, message: str = "", **attrs) -> None:
+        """Record how the run ended (or that it is running) in the root attributes."""
+        self.file.attrs["status"] = status
+        self.file.attrs["message"] = message
+        for k, v in attrs.items():
+            self.file.attrs[k] = attribute_value(v)
+        self.flush()
+
+    def flush(self) -> None:
+        self.file.flush()
+
+    def close(self) -> None:
+        if self.file is not None:
+            self.file.close()
+            self.file = None
+
+    # --- XDMF ------------------------------------------------------------------------------
+    def write_xdmf(self) -> None:
+        """Rewrite the XDMF sidecar atomically from what the file holds now."""
+        text = xdmf_text(self.file, self.path.name)
+        tmp = self.xdmf_path.with_name(self.xdmf_path.name + ".tmp")
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, self.xdmf_path)
+
+
+def complete_checkpoints(f: h5py.File) -> list[int]:
+    """Indices of the checkpoints whose writing finished, in order."""
+    if "checkpoints" not in f:
+        return []
+    return sorted(int(k) for k, g in f["checkpoints"].items() if g.attrs.get("complete", False))
+
+
+def read_checkpoint(f: h5py.File, index: int) -> Checkpoint:
+    g = f["checkpoints"][key(index)]
+    state = {name: ds[()] for name, ds in g.items()}
+    rng = g.attrs.get("rng_state")
+    return Checkpoint(index, float(g.attrs["time"]), int(g.attrs["step"]), int(g.attrs["n_outputs"]),
+                      state, None if rng is None else str(rng))
+
+
+# mesh name -> (points, the locations of the fields it carries with their centring)
+_MESHES = {
+    "cells": ("node", {"cell": "Cell", "node": "Node"}),
+    "u_faces": ("u", {"u": "Node"}),
+    "v_faces": ("v", {"v": "Node"}),
+}
+
+
+def _item(dims, h5name, path, number="Float", precision=8) -> str:
+    d = " ".join(str(n) for n in dims)
+    return (f'<DataItem Dimensions="{d}" NumberType="{number}" Precision="{precision}" '
+            f'Format="HDF">{escape(h5name)}:{escape(path)}</DataItem>')
+
+
+def xdmf_text(f: h5py.File, h5name: str) -> str:
+    """The XDMF 3 document describing the outputs of the open run file ``f``."""
+    g = f["grid"]
+    nx, ny = int(g.attrs["nx"]), int(g.attrs["ny"])
+    shapes = {"cell": (nx, ny), "u": (nx + 1, ny), "v": (nx, ny + 1), "node": (nx + 1, ny + 1)}
+    times = f["series"]["time"][()] if "time" in f["series"] else np.zeros(0)
+    fields = f["fields"]
+    lines = ['<?xml version="1.0" ?>', '<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>', '<Xdmf Version="3.0">',
+             "  <Domain>"]
+    for mesh, (points, centring) in _MESHES.items():
+        names = [n for n in fields if fields[n].attrs.get("location") in centring]
+        if not names:
+            continue
+        pshape = shapes[points]
+        lines.append(f'    <Grid Name="{mesh}" GridType="Collection" CollectionType="Temporal">')
+        for k, t in enumerate(times):
+            present = [n for n in names if key(k) in fields[n] and fields[n][key(k)].ndim == 2]
+            if not present:
+                continue
+            lines.append(f'      <Grid Name="{mesh}_{key(k)}" GridType="Uniform">')
+            lines.append(f'        <Time Value="{float(t)!r}"/>')
+            lines.append(f'        <Topology TopologyType="2DSMesh" Dimensions="{pshape[0]} {pshape[1]}"/>')
+            lines.append('        <Geometry GeometryType="XY">')
+            lines.append("          " + _item((pshape[0] * pshape[1], 2), h5name, f"/grid/{points}_xy"))
+            lines.append("        </Geometry>")
+            for n in present:
+                ds = fields[n][key(k)]
+                loc = fields[n].attrs["location"]
+                number = "Float" if ds.dtype.kind == "f" else "Int"
+                lines.append(f"        <Attribute Name={quoteattr(n)} AttributeType=\"Scalar\" Center=\"{centring[loc]}\">")
+                lines.append("          " + _item(ds.shape, h5name, f"/fields/{n}/{key(k)}", number, ds.dtype.itemsize))
+                lines.append("        </Attribute>")
+            lines.append("      </Grid>")
+        lines.append("    </Grid>")
+    lines += ["  </Domain>", "</Xdmf>", ""]
+    return "\n".join(lines)
+
+
+__all__ = ["Output", "Checkpoint", "complete_checkpoints", "read_checkpoint", "xdmf_text", "key"]
