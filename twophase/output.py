@@ -95,6 +95,8 @@ class Output:
         self.attrs = dict(attrs or {})
         self.file: h5py.File | None = None
         self.grid: StaggeredGrid | None = None
+        self._outputs: list = []  # what each completed output holds (see catalogue)
+        self._blocks: dict = {}  # XDMF text of each output, kept between rewrites
 
     # --- opening ---------------------------------------------------------------------------
     def create(self, scene: Scene, version: str = "") -> None:
@@ -102,6 +104,7 @@ class Output:
         from .scene_io import dump_scene_toml, flatten, scene_to_dict
 
         self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._outputs, self._blocks = [], {}
         try:
             self.file = h5py.File(self.path, "w")
         except OSError as err:
@@ -173,6 +176,7 @@ class Output:
         f.attrs["status"] = "running"
         f.attrs["message"] = ""
         self.flush()
+        self._outputs, self._blocks = catalogue(f), {}
         self.write_xdmf()
         return cp
 
@@ -189,6 +193,7 @@ class Output:
         f = self.file
         k = self.n_outputs
         t = float(series["time"])
+        entry = {}
         for name, fld in fields.items():
             data = np.asarray(fld.data)
             expect = self.grid.shape(fld.location)
@@ -201,6 +206,7 @@ class Output:
                 del grp[key(k)]
             ds = grp.create_dataset(key(k), data=data)
             ds.attrs["time"] = t
+            entry[name] = (fld.location, data.shape, data.dtype)
         s = f["series"]
         names = list(series)
         if k > 0:
@@ -215,6 +221,7 @@ class Output:
             ds.resize((k + 1,))
             ds[k] = float(series[name])
         self.flush()
+        self._outputs.append((t, entry))
         self.write_xdmf()
         return k
 
@@ -254,7 +261,7 @@ class Output:
     # --- XDMF ------------------------------------------------------------------------------
     def write_xdmf(self) -> None:
         """Rewrite the XDMF sidecar atomically from what the file holds now."""
-        text = xdmf_text(self.file, self.path.name)
+        text = xdmf_text(self._outputs, self.grid.nx, self.grid.ny, self.path.name, self._blocks)
         tmp = self.xdmf_path.with_name(self.xdmf_path.name + ".tmp")
         with open(tmp, "w", encoding="utf-8") as fh:
             fh.write(text)
@@ -292,42 +299,65 @@ def _item(dims, h5name, path, number="Float", precision=8) -> str:
             f'Format="HDF">{escape(h5name)}:{escape(path)}</DataItem>')
 
 
-def xdmf_text(f: h5py.File, h5name: str) -> str:
-    """The XDMF 3 document describing the outputs of the open run file ``f``."""
-    g = f["grid"]
-    nx, ny = int(g.attrs["nx"]), int(g.attrs["ny"])
-    shapes = {"cell": (nx, ny), "u": (nx + 1, ny), "v": (nx, ny + 1), "node": (nx + 1, ny + 1)}
+def catalogue(f: h5py.File) -> list:
+    """What each completed output of the open run file holds:
+    [(time, {field name: (location, shape, dtype)}), ...]."""
     times = f["series"]["time"][()] if "time" in f["series"] else np.zeros(0)
-    fields = f["fields"]
+    fields = {n: (str(g.attrs["location"]), g) for n, g in f["fields"].items()}
+    out = []
+    for k, t in enumerate(times):
+        entry = {}
+        for n, (loc, g) in fields.items():
+            if key(k) in g:
+                ds = g[key(k)]
+                entry[n] = (loc, ds.shape, ds.dtype)
+        out.append((float(t), entry))
+    return out
+
+
+def _xdmf_block(mesh: str, k: int, t: float, entries: dict, nx: int, ny: int, h5name: str) -> str:
+    """The <Grid> of one mesh at output k, or "" when no field of that output lives on it."""
+    points, centring = _MESHES[mesh]
+    present = [(n, e) for n, e in entries.items() if e[0] in centring and len(e[1]) == 2]
+    if not present:
+        return ""
+    shapes = {"cell": (nx, ny), "u": (nx + 1, ny), "v": (nx, ny + 1), "node": (nx + 1, ny + 1)}
+    pshape = shapes[points]
+    lines = [f'      <Grid Name="{mesh}_{key(k)}" GridType="Uniform">',
+             f'        <Time Value="{float(t)!r}"/>',
+             f'        <Topology TopologyType="2DSMesh" Dimensions="{pshape[0]} {pshape[1]}"/>',
+             '        <Geometry GeometryType="XY">',
+             "          " + _item((pshape[0] * pshape[1], 2), h5name, f"/grid/{points}_xy"),
+             "        </Geometry>"]
+    for n, (loc, shape, dtype) in present:
+        dtype = np.dtype(dtype)
+        number = "Float" if dtype.kind == "f" else "Int"
+        lines.append(f"        <Attribute Name={quoteattr(n)} AttributeType=\"Scalar\" Center=\"{centring[loc]}\">")
+        lines.append("          " + _item(shape, h5name, f"/fields/{n}/{key(k)}", number, dtype.itemsize))
+        lines.append("        </Attribute>")
+    lines.append("      </Grid>")
+    return "\n".join(lines)
+
+
+def xdmf_text(outputs: list, nx: int, ny: int, h5name: str, blocks: dict | None = None) -> str:
+    """The XDMF 3 document for ``outputs`` (as made by :func:`catalogue`) of an nx x ny grid whose
+    data are in the file ``h5name``. ``blocks`` caches the text of each output between calls."""
+    blocks = {} if blocks is None else blocks
     lines = ['<?xml version="1.0" ?>', '<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>', '<Xdmf Version="3.0">',
              "  <Domain>"]
-    for mesh, (points, centring) in _MESHES.items():
-        names = [n for n in fields if fields[n].attrs.get("location") in centring]
-        if not names:
-            continue
-        pshape = shapes[points]
-        lines.append(f'    <Grid Name="{mesh}" GridType="Collection" CollectionType="Temporal">')
-        for k, t in enumerate(times):
-            present = [n for n in names if key(k) in fields[n] and fields[n][key(k)].ndim == 2]
-            if not present:
-                continue
-            lines.append(f'      <Grid Name="{mesh}_{key(k)}" GridType="Uniform">')
-            lines.append(f'        <Time Value="{float(t)!r}"/>')
-            lines.append(f'        <Topology TopologyType="2DSMesh" Dimensions="{pshape[0]} {pshape[1]}"/>')
-            lines.append('        <Geometry GeometryType="XY">')
-            lines.append("          " + _item((pshape[0] * pshape[1], 2), h5name, f"/grid/{points}_xy"))
-            lines.append("        </Geometry>")
-            for n in present:
-                ds = fields[n][key(k)]
-                loc = fields[n].attrs["location"]
-                number = "Float" if ds.dtype.kind == "f" else "Int"
-                lines.append(f"        <Attribute Name={quoteattr(n)} AttributeType=\"Scalar\" Center=\"{centring[loc]}\">")
-                lines.append("          " + _item(ds.shape, h5name, f"/fields/{n}/{key(k)}", number, ds.dtype.itemsize))
-                lines.append("        </Attribute>")
-            lines.append("      </Grid>")
-        lines.append("    </Grid>")
+    for mesh in _MESHES:
+        parts = []
+        for k, (t, entries) in enumerate(outputs):
+            if (mesh, k) not in blocks:
+                blocks[(mesh, k)] = _xdmf_block(mesh, k, t, entries, nx, ny, h5name)
+            if blocks[(mesh, k)]:
+                parts.append(blocks[(mesh, k)])
+        if parts:
+            lines.append(f'    <Grid Name="{mesh}" GridType="Collection" CollectionType="Temporal">')
+            lines.extend(parts)
+            lines.append("    </Grid>")
     lines += ["  </Domain>", "</Xdmf>", ""]
     return "\n".join(lines)
 
 
-__all__ = ["Output", "Checkpoint", "complete_checkpoints", "read_checkpoint", "xdmf_text", "key"]
+__all__ = ["Output", "Checkpoint", "complete_checkpoints", "read_checkpoint", "catalogue", "xdmf_text", "key"]

@@ -37,7 +37,6 @@ parameter. Example file::
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import re
 import types
@@ -202,11 +201,25 @@ def scene_from_toml(text: str) -> Scene:
 
 
 _BARE_KEY = re.compile(r"^[A-Za-z0-9_-]+$")
+_ESCAPES = {"\\": "\\\\", '"': '\\"', "\b": "\\b", "\t": "\\t", "\n": "\\n", "\f": "\\f", "\r": "\\r"}
+
+
+def _string(text: str) -> str:
+    """A TOML basic string: backslash, quote and control characters escaped, the rest as is."""
+    out = []
+    for ch in text:
+        if ch in _ESCAPES:
+            out.append(_ESCAPES[ch])
+        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
+            out.append(f"\\u{ord(ch):04X}")
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
 
 
 def _key(k) -> str:
     k = str(k)
-    return k if _BARE_KEY.match(k) else json.dumps(k)
+    return k if _BARE_KEY.match(k) else _string(k)
 
 
 def _value(v) -> str:
@@ -222,7 +235,7 @@ def _value(v) -> str:
             return "inf" if v > 0 else "-inf"
         return repr(v)  # shortest text that reads back to the same double
     if isinstance(v, str):
-        return json.dumps(v)  # a JSON string is a valid TOML basic string
+        return _string(v)
     if isinstance(v, (list, tuple)):
         return "[" + ", ".join(_value(x) for x in v) + "]"
     if isinstance(v, dict):

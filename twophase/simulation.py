@@ -215,6 +215,15 @@ class Simulation:
         model = self.model
         t = float(model.time)
         series = {"time": t, "step": float(self.step), "dt": float(self.last_dt)}
+        fields = model.fields()
+        grid = self.output.grid
+        for name, fld in fields.items():
+            if "/" in name:
+                raise ValueError(f"field name {name!r} may not contain '/'")
+            data = np.asarray(fld.data)
+            if data.dtype.kind in "fc" and not np.all(np.isfinite(data)):
+                self._stop(f"{_first_bad(name, data, grid, fld.location)} at t = {t:.6g} s (step "
+                           f"{self.step}); likely cause: a time step above the stability limit")
         extra = dict(model.diagnostics())
         if self.extra_series is not None:
             more = dict(self.extra_series(model))
@@ -231,15 +240,6 @@ class Simulation:
                 self._stop(f"series {name!r} = {v} at t = {t:.6g} s (step {self.step}): the state is no "
                            f"longer finite; likely cause: a time step above the stability limit")
             series[name] = v
-        fields = model.fields()
-        grid = self.output.grid
-        for name, fld in fields.items():
-            if "/" in name:
-                raise ValueError(f"field name {name!r} may not contain '/'")
-            data = np.asarray(fld.data)
-            if data.dtype.kind in "fc" and not np.all(np.isfinite(data)):
-                self._stop(f"{_first_bad(name, data, grid, fld.location)} at t = {t:.6g} s (step "
-                           f"{self.step}); likely cause: a time step above the stability limit")
         k = self.output.write_output(series, fields)
         state = {name: np.array(v, copy=True) for name, v in model.get_state().items()}
         self._good = (t, self.step, k + 1, state, _rng_state(model))
