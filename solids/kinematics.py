@@ -34,7 +34,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 
 @njit(cache=True)
@@ -70,12 +70,13 @@ def largest_deviator_eigenvalue(s11, s22, s33, s12):
     return top if top > s33 else s33
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
 def _node_shear_rate(u, v, dx, out):
+    # serial: a cheap gather (a few ms per 10^6 nodes); a parallel loop would cost seconds of compile
     nxp1, nyp1 = out.shape
     nx, ny = nxp1 - 1, nyp1 - 1
     inv = 1.0 / dx
-    for i in prange(nxp1):
+    for i in range(nxp1):
         # zero-gradient copy of dv/dx across the left/right edges
         ii = np.int64(i)
         if ii < 1:
