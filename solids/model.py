@@ -1,0 +1,314 @@
+"""The single-phase PIC granular solver: one step as an explicit ordered list of stages.
+
+    1. particles -> grid      mass, APIC momentum, bulk volume; solids fraction nu per cell
+    2. gravity                u* = u_old + dt g on every face that carries mass
+    3. walls                  prescribed face velocities (walls, pistons), ghost rules, friction
+    4. frictional momentum    the implicit rigid-plastic step (solids/momentum_solve.py), with the
+                              yield set from p_c(nu) of report eq. 5
+    5. grid -> particles      velocity and APIC gradient; x_p += dt v_p; nu_p *= exp(-dt div v_p)
+    6. walls again            particles put back inside walls and pistons
+
+It implements twophase.model.Model. The time step is the particle CFL limit
+(|v|max dt + |g| dt^2 <= cfl dx) and a compaction limit that keeps every nu_p below nu_max through
+the continuity equation itself: a step whose predicted compaction would take a particle past a
+fraction of its remaining gap to nu_max is subdivided; a step that still ends at or beyond nu_max is
+undone and retried at a quarter of the step, and after repeated failure the run stops with a
+BlowUpError naming the place (the last good state is kept by the caller).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from twophase.errors import BlowUpError
+from twophase.model import Field
+
+from .momentum_solve import PlasticMomentumSolver, WallFriction
+from .particles import Particles, seed_block
+from .strain_rate_operator import StrainRateOperator
+from .transfers import fill_ghosts, grid_to_particles, particles_to_grid
+from .walls import SIDES, clamp_particles, friction_faces, ghost_sign, prescribed_faces, wall_velocities
+from .yield_set import model_constants
+
+FRINGE_MASS_FRACTION = 0.1  # faces lighter than this share of a face at nu_min are surface fringe
+COMPACTION_FRACTION = 0.5  # largest share of the remaining log-gap ln(nu_max/nu_p) one step may close
+
+
+def critical_pressure(nu, C, nu_min, nu_max):
+    """p_c(nu) = C (nu - nu_min) / (nu_max - nu) for nu_min < nu < nu_max, 0 below (report eq. 5), Pa."""
+    nu = np.asarray(nu, dtype=np.float64)
+    out = np.zeros_like(nu)
+    m = nu > nu_min
+    out[m] = C * (nu[m] - nu_min) / (nu_max - np.minimum(nu[m], nu_max * (1 - 1e-15)))
+    return out
+
+
+def extend_velocity(grid, u, known, wanted, sweeps=3):
+    """Fill the velocity of the fringe faces (carrying a little mass, not solved for) from their
+    known neighbours of the same component: the extrapolation of the interior velocity beyond a
+    free surface. Fringe faces with no known neighbour within ``sweeps`` faces keep u (free fall)."""
+    nx, ny = grid.nx, grid.ny
+    n_u = (nx + 1) * ny
+    out = u.copy()
+    for lo, shape in ((0, (nx + 1, ny)), (n_u, (nx, ny + 1))):
+        n = shape[0] * shape[1]
+        a = out[lo:lo + n].reshape(shape)
+        k = known[lo:lo + n].reshape(shape).copy()
+        want = wanted[lo:lo + n].reshape(shape) & ~k
+        for _ in range(sweeps):
+            if not want.any():
+                break
+            s = np.zeros(shape)
+            c = np.zeros(shape)
+            for sl_to, sl_from in (((slice(1, None), slice(None)), (slice(None, -1), slice(None))),
+                                   ((slice(None, -1), slice(None)), (slice(1, None), slice(None))),
+                                   ((slice(None), slice(1, None)), (slice(None), slice(None, -1))),
+                                   ((slice(None), slice(None, -1)), (slice(None), slice(1, None)))):
+                s[sl_to] += np.where(k[sl_from], a[sl_from], 0.0)
+                c[sl_to] += k[sl_from]
+            fill = want & (c > 0)
+            a[fill] = s[fill] / c[fill]
+            k |= fill
+            want &= ~fill
+    return out
+
+
+class SolidsModel:
+    """Single-phase granular material of a scene (scene.solids, scene.blocks, scene.boundaries).
+
+    penalty: the augmented-Lagrangian parameter r as a multiple of rho_s nu_max dx^2 / dt (Pa s);
+    tol, max_iterations: ALG2 stopping rule (momentum_solve.PlasticMomentumSolver).
+    """
+
+    def __init__(self, scene, penalty=1.0, tol=1e-5, max_iterations=400, particles: Particles | None = None):
+        self.scene = scene
+        self.grid = scene.grid()
+        self.material = scene.solids
+        self.gravity = np.array(scene.gravity)
+        self.time = 0.0
+        self.step_count = 0
+        self.penalty = penalty
+        for side in SIDES:
+            kind = scene.boundaries.side(side).kind
+            if kind not in ("free-slip", "no-slip", "friction", "outflow"):
+                from twophase.errors import InputError
+                raise InputError(f"boundaries.{side}.kind = {kind!r} is not a solids wall: use free-slip, no-slip or friction")
+        if particles is None:
+            parts = [seed_block(b, self.grid.dx, scene.particles_per_cell, self.material.density) for b in scene.blocks]
+            particles = Particles.empty()
+            for p in parts:
+                particles = particles.append(p)
+        self.particles = particles
+        self.initial_mass = float(self.particles.mass.sum())
+        b = scene.boundaries
+        self.signs = {s: ghost_sign(b.side(s).kind) for s in SIDES}
+        g = self.grid
+        self.op = StrainRateOperator(g.nx, g.ny, g.dx, self.signs["left"], self.signs["right"],
+                                     self.signs["bottom"], self.signs["top"])
+        self.solver = PlasticMomentumSolver(self.op, model_constants(self.material), tol=tol,
+                                            max_iterations=max_iterations)
+        self.offsets = {s: 0.0 for s in SIDES}
+        self.last = {}
+        self.wall_force = {s: (0.0, 0.0) for s in SIDES}
+        self._grid_state()
+
+    # --- stage 1 ----------------------------------------------------------------------------
+    def _grid_state(self):
+        g, P, rho = self.grid, self.particles, self.material.density
+        mu, pu, mv, pv, mc, vc = particles_to_grid(P.x, P.y, P.u, P.v, P.cu, P.cv, P.mass, P.volume(rho),
+                                                   g.dx, g.nx, g.ny, -1.0, -1.0)
+        self.mass_u, self.mass_v = mu, mv
+        self.vel_u = np.divide(pu, mu, out=np.zeros_like(pu), where=mu > 0)
+        self.vel_v = np.divide(pv, mv, out=np.zeros_like(pv), where=mv > 0)
+        self.nu = np.divide(mc / rho, np.maximum(vc, g.cell_volume), out=np.zeros_like(mc))
+
+    # --- the step -----------------------------------------------------------------------------
+    def stable_dt(self) -> float:
+        """CFL: |v|max dt + |g| dt^2 <= cfl dx, with the wall speeds counted in |v|max; and the
+        compaction limit on nu_p."""
+        P, dx = self.particles, self.grid.dx
+        cfl = self.scene.time.cfl
+        vmax = float(np.sqrt(P.u ** 2 + P.v ** 2).max()) if P.count else 0.0
+        for Un, Ut in wall_velocities(self.scene.boundaries, self.time).values():
+            vmax = max(vmax, abs(Un), abs(Ut))
+        gabs = float(np.hypot(*self.gravity))
+        if gabs > 0:
+            dt = (-vmax + math.sqrt(vmax * vmax + 4 * gabs * cfl * dx)) / (2 * gabs)
+        else:
+            dt = cfl * dx / max(vmax, 1e-12)
+        return min(dt, self._compaction_dt())
+
+    def _compaction_dt(self) -> float:
+        P, nu_max = self.particles, self.material.nu_max
+        if not P.count:
+            return math.inf
+        div = P.cu[:, 0] + P.cv[:, 1]
+        m = div < 0
+        if not m.any():
+            return math.inf
+        gap = np.log(nu_max / P.nu[m])
+        return float(COMPACTION_FRACTION * (gap / -div[m]).min())
+
+    def advance(self, dt: float) -> None:
+        """Advance by dt (s), in substeps if the compaction limit asks for them."""
+        remaining = dt
+        while remaining > 1e-14 * max(dt, 1e-300):
+            h = min(remaining, self._compaction_dt())
+            self._step_with_retry(h)
+            remaining -= h
+
+    def _step_with_retry(self, dt):
+        nu_max = self.material.nu_max
+        for attempt in range(4):
+            saved = (self.particles.copy(), self.solver.lam.copy(), self.solver.gamma.copy(), dict(self.offsets))
+            self._step(dt)
+            P = self.particles
+            bad = ~np.isfinite(P.x) | ~np.isfinite(P.u) | ~np.isfinite(P.v) | (P.nu >= nu_max)
+            if not bad.any():
+                self.time += dt
+                self.step_count += 1
+                return
+            k = int(np.flatnonzero(bad)[0])
+            where = f"particle at x={saved[0].x[k]:.4g} m, y={saved[0].y[k]:.4g} m"
+            self.particles, self.solver.lam, self.solver.gamma, self.offsets = saved
+            self._grid_state()
+            dt *= 0.25
+        raise BlowUpError(f"solids step failed at t={self.time:.6g} s near the {where}: "
+                          f"nu reached nu_max={nu_max} or the velocity became non-finite even at dt={dt * 4:.3g} s; "
+                          "likely cause: a compaction faster than the step resolves (reduce dt or the wall speed)")
+
+    def _step(self, dt):
+        g, P, mat, op = self.grid, self.particles, self.material, self.op
+        t_new = self.time + dt
+        self._grid_state()
+        # stage 2: gravity
+        gx, gy = self.gravity
+        us = np.where(self.mass_u > 0, self.vel_u + dt * gx, 0.0)
+        vs = np.where(self.mass_v > 0, self.vel_v + dt * gy, 0.0)
+        # stage 3: walls at the end of the step
+        vel = wall_velocities(self.scene.boundaries, t_new)
+        for s in SIDES:
+            self.offsets[s] = max(self.offsets[s] + dt * vel[s][0], 0.0)
+        fix_u, val_u, fix_v, val_v = prescribed_faces(g, self.scene.boundaries, self.offsets, vel)
+        fixed = np.concatenate([fix_u.ravel(), fix_v.ravel()])
+        u_fixed = np.concatenate([val_u.ravel(), val_v.ravel()])
+        mass = np.concatenate([self.mass_u.ravel(), self.mass_v.ravel()])
+        u_star = np.concatenate([us.ravel(), vs.ravel()])
+        e0 = op.wall_term(vel["left"][1], vel["right"][1], vel["bottom"][1], vel["top"][1])
+        fr = friction_faces(g, self.scene.boundaries, vel)
+        friction = WallFriction(*fr) if len(fr[0]) else None
+        # stage 4: the rigid-plastic momentum solve
+        nu_c = self.nu.ravel()
+        nu_n = op.cell_to_node @ nu_c
+        p_c = critical_pressure(np.concatenate([nu_c, nu_n]), mat.C, mat.nu_min, mat.nu_max)
+        rho_b = mat.density * mat.nu_max
+        r = self.penalty * rho_b * g.dx ** 2 / dt
+        vscale = float(np.hypot(*self.gravity)) * dt + max(max(abs(a), abs(b)) for a, b in vel.values())
+        floor = FRINGE_MASS_FRACTION * mat.density * mat.nu_min * g.cell_volume
+        u, stats, solved = self.solver.solve(mass, u_star, fixed, u_fixed, p_c, e0, dt, r, friction,
+                                             velocity_scale=vscale, mass_floor=floor)
+        u = extend_velocity(g, u, solved | fixed, mass > 0)
+        react = self.solver.reaction(mass, u, u_star, dt)
+        self._record_forces(react)
+        self.last = {"iterations": stats.iterations, "converged": stats.converged, "dt": dt}
+        # stage 5: grid -> particles
+        n_u = op.n_u
+        ug = u[:n_u].reshape(g.nx + 1, g.ny)
+        vg = u[n_u:].reshape(g.nx, g.ny + 1)
+        self.grid_u, self.grid_v = ug, vg
+        s = self.signs
+        u_pad = fill_ghosts(ug, False, True, ((-1.0, vel["left"][0]), (-1.0, -vel["right"][0])),
+                            ((s["bottom"], vel["bottom"][1]), (s["top"], vel["top"][1])))
+        v_pad = fill_ghosts(vg, True, False, ((s["left"], vel["left"][1]), (s["right"], vel["right"][1])),
+                            ((-1.0, vel["bottom"][0]), (-1.0, -vel["top"][0])))
+        grid_to_particles(P.x, P.y, u_pad, v_pad, g.dx, P.u, P.v, P.cu, P.cv)
+        P.x += dt * P.u
+        P.y += dt * P.v
+        P.nu *= np.exp(-dt * (P.cu[:, 0] + P.cv[:, 1]))
+        # stage 6
+        clamp_particles(P.x, P.y, g, self.offsets)
+
+    def _record_forces(self, react):
+        g, n_u = self.grid, self.op.n_u
+        Ru = react[:n_u].reshape(g.nx + 1, g.ny)
+        Rv = react[n_u:].reshape(g.nx, g.ny + 1)
+        self.reaction_u, self.reaction_v = Ru, Rv
+        self.wall_force = {
+            "left": (float(Ru[0].sum()), float(Rv[0, 1:-1].sum())),
+            "right": (float(Ru[-1].sum()), float(Rv[-1, 1:-1].sum())),
+            "bottom": (float(Ru[1:-1, 0].sum()), float(Rv[:, 0].sum())),
+            "top": (float(Ru[1:-1, -1].sum()), float(Rv[:, -1].sum())),
+        }
+
+    # --- the Model contract ------------------------------------------------------------------
+    def cell_stress(self):
+        """Stress at cell centres (Pa, tension positive): sxx, syy, szz, sxy, each (nx, ny)."""
+        n = self.op.n_cells
+        lam = self.solver.lam[:n]
+        shape = (self.grid.nx, self.grid.ny)
+        return tuple(lam[:, k].reshape(shape) for k in range(4))
+
+    def diagnostics(self) -> dict:
+        P = self.particles
+        speed = np.sqrt(P.u ** 2 + P.v ** 2)
+        d = {
+            "solids_mass": float(P.mass.sum()),
+            "kinetic_energy": float(0.5 * (P.mass * speed ** 2).sum()),
+            "max_speed": float(speed.max()) if P.count else 0.0,
+            "max_nu": float(P.nu.max()) if P.count else 0.0,
+            "solver_iterations": float(self.last.get("iterations", 0)),
+            "particles": float(P.count),
+        }
+        for s in SIDES:
+            fx, fy = self.wall_force[s]
+            d[f"force_x_{s}"] = fx
+            d[f"force_y_{s}"] = fy
+        return d
+
+    def fields(self) -> dict:
+        sxx, syy, szz, sxy = self.cell_stress()
+        p = -(sxx + syy + szz) / 3.0
+        out = {
+            "nu": Field(self.nu, "cell", ""),
+            "pressure": Field(p, "cell", "Pa"),
+            "stress_xx": Field(sxx, "cell", "Pa"),
+            "stress_yy": Field(syy, "cell", "Pa"),
+            "stress_zz": Field(szz, "cell", "Pa"),
+            "stress_xy": Field(sxy, "cell", "Pa"),
+        }
+        if hasattr(self, "grid_u"):
+            out["u"] = Field(self.grid_u, "u", "m/s")
+            out["v"] = Field(self.grid_v, "v", "m/s")
+        return out
+
+    def check(self):
+        P = self.particles
+        for name in ("x", "y", "u", "v", "nu"):
+            a = getattr(P, name)
+            if not np.isfinite(a).all():
+                k = int(np.flatnonzero(~np.isfinite(a))[0])
+                return f"non-finite particle {name} at t={self.time:.6g} s (particle {k}): the step diverged"
+        if P.count and P.nu.max() >= self.material.nu_max:
+            k = int(P.nu.argmax())
+            return (f"nu = {P.nu[k]:.6f} >= nu_max at x={P.x[k]:.4g} m, y={P.y[k]:.4g} m, t={self.time:.6g} s: "
+                    "compaction faster than the step resolves")
+        return None
+
+    def get_state(self) -> dict:
+        st = {f"particles/{k}": v for k, v in self.particles.as_dict().items()}
+        st["stress"] = self.solver.lam.copy()
+        st["gamma"] = self.solver.gamma.copy()
+        st["offsets"] = np.array([self.offsets[s] for s in SIDES])
+        st["time"] = np.array(self.time)
+        st["step_count"] = np.array(self.step_count)
+        return st
+
+    def set_state(self, st) -> None:
+        self.particles = Particles.from_dict({k.split("/", 1)[1]: v for k, v in st.items() if k.startswith("particles/")})
+        self.solver.lam = np.array(st["stress"], dtype=np.float64)
+        self.solver.gamma = np.array(st["gamma"], dtype=np.float64)
+        self.offsets = {s: float(v) for s, v in zip(SIDES, st["offsets"])}
+        self.time = float(st["time"])
+        self.step_count = int(st["step_count"])
+        self._grid_state()

@@ -1,0 +1,207 @@
+"""The implicit momentum step of a rigid-plastic material: an augmented-Lagrangian (ALG2) solve.
+
+One step of rho nu Dv/Dt = div sigma + rho nu g, with sigma in the yield set K of the frictional
+model and obeying normality, is the convex problem (equations.md section 3; solver-notes.md)
+
+    min over face velocities u:  sum_f m_f / (2 dt) |u_f - u*_f|^2 + sum_k w_k psi_k(B_k u + e0_k)
+                                 + sum_walls L_f tau_f |u_f - U_f|                     (Coulomb walls)
+
+where u* = u_old + dt g, psi_k(eps) = max_{sigma in K_k} sigma : eps is the plastic dissipation at
+point k (K_k from the local critical pressure p_c), and the last term is the frictional dissipation
+on a wall of friction angle delta, tau_f = tan(delta) sigma_n (sigma_n taken from the current
+stress). The augmented-Lagrangian method ALG2 (Fortin & Glowinski 1983) splits it with an auxiliary
+strain rate gamma = B u + e0 and its multiplier lambda, which converges to the stress:
+
+    1. (M/dt + r B^T W B) u = M/dt u* - B^T W (lambda + r (e0 - gamma))   (one factorisation a step)
+    2. lambda <- proj_K(lambda + r (B u + e0))                                 (pointwise, exact)
+    3. gamma  <- B u + e0 + (lambda_old - lambda) / r
+
+W holds the quadrature weights (shear rows twice: Frobenius product). Step 2 is Moreau's identity
+for the proximal map of psi / r; see solids/yield_set.py for the projection.
+
+Why this solver (measured, tests/benchmarks/bench_solids_step.py and solver-notes.md): the
+alternatives regularise the rigid zones with Delta_min, which makes the viscosity span ten orders of
+magnitude, needs a Picard loop of tens to hundreds of linear solves per step, and lets the
+"stagnant" material creep at Delta_min * L. Here the matrix does not depend on the stress at all, so
+one sparse Cholesky-like factorisation (SuperLU) per step serves every iteration as a cheap
+back-solve; rigid zones come out exactly rigid (no Delta_min); and the step is limited only by the
+particle CFL, not by any viscosity or by the stiffness of p_c near nu_max. Warm-starting lambda from
+the previous step makes quasi-static steps converge in a few tens of iterations.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numba import njit, prange
+
+from .yield_set import project_stress
+
+
+@njit(cache=True, parallel=True)
+def _project_all(lam, eps, r, p_c, active, sin_phi, n_dil, n_com, model, cutoff, out_gamma):
+    """lam <- proj_K(lam + r eps) at every active point; gamma = eps + (lam_old - lam_new)/r.
+
+    lam, out_gamma: (n_points, 4) as (xx, yy, zz, xy); eps: (n_points, 3) as (xx, yy, xy)."""
+    for k in prange(lam.shape[0]):
+        if not active[k]:
+            lam[k, 0] = lam[k, 1] = lam[k, 2] = lam[k, 3] = 0.0
+            out_gamma[k, 0] = eps[k, 0]
+            out_gamma[k, 1] = eps[k, 1]
+            out_gamma[k, 2] = 0.0
+            out_gamma[k, 3] = eps[k, 2]
+            continue
+        txx = lam[k, 0] + r * eps[k, 0]
+        tyy = lam[k, 1] + r * eps[k, 1]
+        tzz = lam[k, 2]
+        txy = lam[k, 3] + r * eps[k, 2]
+        sxx, syy, szz, sxy = project_stress(txx, tyy, tzz, txy, p_c[k], sin_phi, n_dil, n_com, model, cutoff)
+        out_gamma[k, 0] = eps[k, 0] + (lam[k, 0] - sxx) / r
+        out_gamma[k, 1] = eps[k, 1] + (lam[k, 1] - syy) / r
+        out_gamma[k, 2] = (lam[k, 2] - szz) / r
+        out_gamma[k, 3] = eps[k, 2] + (lam[k, 3] - sxy) / r
+        lam[k, 0] = sxx
+        lam[k, 1] = syy
+        lam[k, 2] = szz
+        lam[k, 3] = sxy
+
+
+@dataclass
+class WallFriction:
+    """Coulomb friction on the tangential faces next to a wall.
+
+    faces: face indices; length: wall length per face (m); U: tangential wall velocity (m/s);
+    normal_point, normal_comp: the point and stress component (0 xx, 1 yy) whose compression is
+    the normal stress on the wall; tan_delta: tan of the wall friction angle."""
+
+    faces: np.ndarray
+    length: np.ndarray
+    U: np.ndarray
+    normal_point: np.ndarray
+    normal_comp: np.ndarray
+    tan_delta: np.ndarray
+
+
+@dataclass
+class SolveStats:
+    iterations: int
+    converged: bool
+    primal_residual: float
+    velocity_change: float
+
+
+class PlasticMomentumSolver:
+    """ALG2 for the rigid-plastic momentum step; keeps lambda (the stress) between steps.
+
+    tol: relative tolerance on the velocity change per iteration and on |B u + e0 - gamma|
+    max_iterations: cap per step (the result of the last iterate is used, flagged unconverged)
+    """
+
+    def __init__(self, op, constants, tol=1e-5, max_iterations=400):
+        self.op = op
+        self.sin_phi, self.n_dil, self.n_com, self.model, self.cutoff = constants
+        self.tol = tol
+        self.max_iterations = max_iterations
+        self.lam = np.zeros((op.n_points, 4))
+        self.gamma = np.zeros((op.n_points, 4))
+        self.lam_wall = np.zeros(0)
+        self.gamma_wall = np.zeros(0)
+        self._wall_key = None
+
+    def solve(self, mass, u_star, fixed, u_fixed, p_c_points, e0, dt, r, friction: WallFriction | None = None,
+              velocity_scale=1.0, mass_floor=0.0):
+        """One implicit step. mass, u_star: per face (kg per unit depth, m/s); fixed: bool per
+        face (Dirichlet), u_fixed its values; p_c_points: critical pressure at points (Pa), 0 where
+        the material carries no stress. Faces lighter than mass_floor (the thin fringe that the
+        B-spline spreads beyond a free surface) are left out; the caller extrapolates them.
+        Returns (u over all faces, SolveStats, mask of the faces solved for)."""
+        op = self.op
+        B = op.B
+        m_tiny = 1e-12 * max(float(mass.max()), 1e-300)
+        free = (~fixed) & (mass > max(m_tiny, mass_floor))
+        # points are active when they carry stress and every face they read is known
+        unknown_cols = ((~fixed) & ~free).astype(np.float64)
+        touches_unknown = (abs(B) @ unknown_cols).reshape(3, op.n_points).max(axis=0) > 0
+        active = (p_c_points > 0.0) & ~touches_unknown
+        rows_active = np.tile(active, 3)
+        idx = np.flatnonzero(free)
+        Ba = B[rows_active][:, idx].tocsc()
+        w = op.row_weight[rows_active]
+        u_full = np.where(fixed, u_fixed, 0.0)
+        e_fixed = (B @ u_full + e0)[rows_active]  # strain from the known faces and the walls
+        BtW = (Ba.T.multiply(w)).tocsr()
+        diag = mass[idx] / dt
+        # wall friction
+        nf = 0
+        if friction is not None and len(friction.faces):
+            key = tuple(friction.faces)
+            if self._wall_key != key:
+                self.lam_wall = np.zeros(len(friction.faces))
+                self.gamma_wall = np.zeros(len(friction.faces))
+                self._wall_key = key
+            pos = np.full(op.n_faces, -1)
+            pos[idx] = np.arange(len(idx))
+            wf = pos[friction.faces]
+            ok = wf >= 0
+            nf = int(ok.sum())
+            diag = diag.copy()
+            rw = r / op.dx
+            np.add.at(diag, wf[ok], rw * friction.length[ok])
+        A = (sp.diags(diag) + r * (BtW @ Ba)).tocsc()
+        lu = spla.splu(A)
+        rhs0 = diag[:] * 0.0 + mass[idx] / dt * u_star[idx]
+        lam = self.lam
+        gam = self.gamma
+        n_act = int(active.sum())
+        # warm start: points that just became active start from zero stress
+        lam[~active] = 0.0
+        eps_pts = np.zeros((op.n_points, 3))
+        lam_rows = np.zeros(3 * op.n_points)
+        u_a = u_full[idx].copy()
+        stats = SolveStats(0, False, math.inf, math.inf)
+        for it in range(1, self.max_iterations + 1):
+            lam_rows[:] = op.to_rows(lam[:, [0, 1, 3]])
+            gam_rows = op.to_rows(gam[:, [0, 1, 3]])
+            la = lam_rows[rows_active]
+            ga = gam_rows[rows_active]
+            rhs = rhs0 - BtW @ (la + r * (e_fixed - ga))
+            if nf:
+                lw, gw = self.lam_wall[ok], self.gamma_wall[ok]
+                contrib = friction.length[ok] * (lw + rw * (-friction.U[ok] - gw))
+                np.add.at(rhs, wf[ok], -contrib)
+            u_new = lu.solve(rhs)
+            du = float(np.abs(u_new - u_a).max()) if len(idx) else 0.0
+            u_a = u_new
+            eps_rows = np.zeros(3 * op.n_points)
+            eps_rows[rows_active] = Ba @ u_a + e_fixed
+            eps_pts[:] = op.to_points(eps_rows)
+            _project_all(lam, eps_pts, r, p_c_points, active, self.sin_phi, self.n_dil, self.n_com,
+                         self.model, self.cutoff, gam)
+            if nf:
+                slip = u_a[wf[ok]] - friction.U[ok]
+                sig_n = np.maximum(-lam[friction.normal_point[ok], friction.normal_comp[ok]], 0.0)
+                tau = friction.tan_delta[ok] * sig_n
+                trial = lw + rw * slip
+                new = np.clip(trial, -tau, tau)
+                self.gamma_wall[ok] = slip + (lw - new) / rw
+                self.lam_wall[ok] = new
+            primal = float(np.abs((eps_pts - gam[:, [0, 1, 3]])[active]).max()) if n_act else 0.0
+            scale = velocity_scale + float(np.abs(u_a).max() if len(u_a) else 0.0)
+            stats = SolveStats(it, False, primal, du)
+            if du <= self.tol * scale and primal * op.dx <= self.tol * scale:
+                stats.converged = True
+                break
+        u = u_full.copy()
+        u[idx] = u_a
+        self.active = active
+        return u, stats, free
+
+    def reaction(self, mass, u, u_star, dt):
+        """Force per unit depth (N/m) that the boundary exerts on each face: M (u - u*)/dt + B^T W sigma.
+        Non-zero (beyond round-off) only where the velocity was prescribed."""
+        op = self.op
+        lam_rows = op.to_rows(self.lam[:, [0, 1, 3]])
+        return mass * (u - u_star) / dt + op.B.T @ (op.row_weight * lam_rows)

@@ -1,0 +1,132 @@
+"""Walls of the solids domain: which face velocities are prescribed, ghost rules, Coulomb friction.
+
+Each side of the rectangle is a wall (twophase.scene.Wall) of one kind:
+
+- free-slip: zero normal velocity relative to the wall, zero shear stress (mirror ghosts);
+- no-slip:   the material sticks: ghost = 2 U_wall - inside for the tangential component;
+- friction:  Coulomb friction of angle delta: the tangential traction is at most tan(delta) times
+             the normal compression, the material slips where it would exceed it
+             (solids/momentum_solve.py holds the dissipation term); the shear rate at the wall
+             itself is taken free-slip so that the friction term alone transmits traction.
+
+A wall whose prescribed velocity has a normal component moves: it is a piston, its position the
+integral of that velocity, and every face behind it (staircase at face resolution) takes its
+velocity; particles that would pass it are put back on it. A tangential velocity moves a wall in
+its own plane (a lid, a conveyor floor).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+SIDES = ("left", "right", "bottom", "top")
+NORMAL_SIGN = {"left": 1.0, "right": -1.0, "bottom": 1.0, "top": -1.0}  # inward normal
+
+
+def ghost_sign(kind: str) -> float:
+    """s in ghost = s * inside + (1 - s) U for the tangential component at a wall."""
+    return -1.0 if kind == "no-slip" else 1.0
+
+
+def wall_velocities(boundaries, t):
+    """{side: (normal velocity along the inward normal, tangential velocity)} at time t (m/s)."""
+    out = {}
+    for side in SIDES:
+        vx, vy = boundaries.side(side).velocity_at(t)
+        if side in ("left", "right"):
+            out[side] = (NORMAL_SIGN[side] * vx, vy)
+        else:
+            out[side] = (NORMAL_SIGN[side] * vy, vx)
+    return out
+
+
+def prescribed_faces(grid, walls, offsets, velocities):
+    """Boolean masks and values of the prescribed face velocities, for u and v faces.
+
+    offsets: {side: distance (m) the wall has moved inwards}; velocities: from wall_velocities."""
+    nx, ny, dx = grid.nx, grid.ny, grid.dx
+    fix_u = np.zeros((nx + 1, ny), bool)
+    fix_v = np.zeros((nx, ny + 1), bool)
+    val_u = np.zeros((nx + 1, ny))
+    val_v = np.zeros((nx, ny + 1))
+    xf = np.arange(nx + 1) * dx
+    xc = (np.arange(nx) + 0.5) * dx
+    yf = np.arange(ny + 1) * dx
+    yc = (np.arange(ny) + 0.5) * dx
+    L, H = nx * dx, ny * dx
+    for side in SIDES:
+        Un, Ut = velocities[side]
+        d = offsets[side]
+        if side == "left":
+            m_norm = xf <= d + 0.5 * dx * (d > 0)
+            m_tan = xc < d
+            fix_u[m_norm, :] = True
+            val_u[m_norm, :] = Un
+            fix_v[m_tan, :] = True
+            val_v[m_tan, :] = Ut
+        elif side == "right":
+            m_norm = xf >= L - d - 0.5 * dx * (d > 0)
+            m_tan = xc > L - d
+            fix_u[m_norm, :] = True
+            val_u[m_norm, :] = -Un
+            fix_v[m_tan, :] = True
+            val_v[m_tan, :] = Ut
+        elif side == "bottom":
+            m_norm = yf <= d + 0.5 * dx * (d > 0)
+            m_tan = yc < d
+            fix_v[:, m_norm] = True
+            val_v[:, m_norm] = Un
+            fix_u[:, m_tan] = True
+            val_u[:, m_tan] = Ut
+        else:
+            m_norm = yf >= H - d - 0.5 * dx * (d > 0)
+            m_tan = yc > H - d
+            fix_v[:, m_norm] = True
+            val_v[:, m_norm] = -Un
+            fix_u[:, m_tan] = True
+            val_u[:, m_tan] = Ut
+    return fix_u, val_u, fix_v, val_v
+
+
+def clamp_particles(x, y, grid, offsets, eps_rel=1e-9):
+    """Put particles that crossed a wall (or a piston) back onto it, in place."""
+    dx = grid.dx
+    eps = eps_rel * dx
+    lo_x, hi_x = offsets["left"] + eps, grid.length_x - offsets["right"] - eps
+    lo_y, hi_y = offsets["bottom"] + eps, grid.length_y - offsets["top"] - eps
+    np.clip(x, lo_x, hi_x, out=x)
+    np.clip(y, lo_y, hi_y, out=y)
+
+
+def friction_faces(grid, boundaries, velocities):
+    """Arrays describing the tangential faces next to friction walls (see WallFriction)."""
+    nx, ny, dx = grid.nx, grid.ny, grid.dx
+    n_u = (nx + 1) * ny
+    faces, length, U, point, comp, tand = [], [], [], [], [], []
+    for side in SIDES:
+        wall = boundaries.side(side)
+        if wall.kind != "friction":
+            continue
+        t = math.tan(math.radians(wall.friction_deg))
+        Ut = velocities[side][1]
+        if side in ("left", "right"):
+            i = 0 if side == "left" else nx - 1
+            for j in range(1, ny):  # v faces v[i, j]; j = 0, ny are wall-normal faces
+                faces.append(n_u + i * (ny + 1) + j)
+                point.append(i * ny + min(j, ny - 1))
+                comp.append(0)
+                length.append(dx)
+                U.append(Ut)
+                tand.append(t)
+        else:
+            j = 0 if side == "bottom" else ny - 1
+            for i in range(1, nx):
+                faces.append(i * ny + j)
+                point.append(min(i, nx - 1) * ny + j)
+                comp.append(1)
+                length.append(dx)
+                U.append(Ut)
+                tand.append(t)
+    return (np.array(faces, dtype=np.int64), np.array(length), np.array(U), np.array(point, dtype=np.int64),
+            np.array(comp, dtype=np.int64), np.array(tand))
