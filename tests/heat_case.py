@@ -24,7 +24,6 @@ import time as wallclock
 import numpy as np
 
 from cases.settings import Setting
-from twophase.errors import BlowUpError
 from twophase.model import Field
 from twophase.scene import Domain, FluidMaterial, Scene, TimeControl
 
@@ -194,4 +193,4 @@ def run(out=None, progress=True, **settings):
     return run_case(sys.modules[__name__], settings, out=out, progress=progress)
 
 
-__all__ = ["HeatModel", "build", "run", "BlowUpError"]
+__all__ = ["HeatModel", "build", "extra_series", "plot", "run"]

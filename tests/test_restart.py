@@ -59,3 +59,26 @@ def test_restart_refuses_what_it_cannot_continue(tmp_path):
     # a finished run continued is a no-op that keeps everything
     again = run_case(heat_case, restart=r.path, progress=False, plot=False)
     compare_runs(r, again)
+
+
+class _CtrlC(heat_case.HeatModel):
+    """A heat model whose run the user interrupts (Ctrl-C) after t = 0.8 s."""
+
+    def advance(self, dt):
+        super().advance(dt)
+        if self.time > 0.8:
+            raise KeyboardInterrupt
+
+
+def test_ctrl_c_keeps_the_last_output_to_continue_from(tmp_path):
+    scene, _, v = heat(**NOISY)
+    model = _CtrlC(scene, v["kappa"], v["amplitude"], noise=v["noise"])
+    with pytest.raises(KeyboardInterrupt):
+        Simulation(scene, model, tmp_path / "cut.h5", progress=False).run()
+    cut = Result.open(tmp_path / "cut.h5")
+    assert cut.status == "interrupted" and cut.checkpoint_times == [0.5, 0.75]
+    _, fresh, _ = heat(**NOISY)
+    again = Simulation.restart(cut.path, fresh, progress=False).run()
+    scene, model, _ = heat(**NOISY)
+    full = Simulation(scene, model, tmp_path / "full.h5", progress=False).run()
+    compare_runs(full, again)

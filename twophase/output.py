@@ -3,7 +3,7 @@
 Layout of ``<run>.h5`` (times in s, lengths in m)::
 
     /                       attributes: format = "twophase-run", format_version, twophase_version,
-                            status (running | finished | blow-up), message, seed, scene_toml (the
+                            status (running | finished | blow-up | interrupted), message, seed, scene_toml (the
                             whole scene as TOML text), scene.<dotted key> (every scene parameter,
                             e.g. scene.domain.dx, scene.blocks[0].nu), plus what the caller adds
                             (the case runner adds case, settings_toml and settings.<name>)

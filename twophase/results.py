@@ -106,7 +106,7 @@ class Result:
 
     @property
     def status(self) -> str:
-        """running (still going, or killed), finished, or blow-up."""
+        """running (still going, or killed), finished, blow-up or interrupted (Ctrl-C)."""
         return str(self.attrs.get("status", ""))
 
     @property

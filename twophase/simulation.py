@@ -27,7 +27,7 @@ from typing import Callable
 
 import numpy as np
 
-from .errors import BlowUpError, InputError
+from .errors import BlowUpError
 from .model import Model
 from .output import Output
 from .results import Result
@@ -172,7 +172,7 @@ class Simulation:
                     if bar is not None:
                         bar.update(model.time - t)
                         rate = (self.step - steps0) / max(_wallclock.perf_counter() - wall0, 1e-9)
-                        bar.set_postfix_str(f"{rate:.3g} steps/s, dt={dt:.3g} s", refresh=False)
+                        bar.set_postfix_str(f"{rate:.3g} steps/s, dt={self.last_dt:.3g} s", refresh=False)
                     if t_out - model.time > tol:
                         continue
                 self._write_output()
@@ -183,6 +183,13 @@ class Simulation:
             if not self._good_saved:
                 self._checkpoint_good()
             out.set_status("finished", "", steps=self.step)
+        except KeyboardInterrupt:
+            # keep the last output's state so that the run can be continued from it
+            if self._good is not None and not self._good_saved:
+                self._checkpoint_good()
+            out.set_status("interrupted", f"interrupted at t = {model.time:.6g} s (step {self.step})",
+                           steps=self.step)
+            raise
         finally:
             if bar is not None:
                 bar.close()
@@ -272,4 +279,4 @@ def run(scene: Scene, model: Model, path=None, progress: bool = True, extra_seri
     return Simulation(scene, model, writer=path, progress=progress, extra_series=extra_series).run()
 
 
-__all__ = ["Simulation", "run", "InputError"]
+__all__ = ["Simulation", "run"]
