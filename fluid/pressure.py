@@ -108,16 +108,20 @@ class PressureSolver:
                       (a zero face blocks the flux; isolated regions are not handled)
     bc                mapping side -> "neumann" | "dirichlet" | "periodic" for left, right, bottom, top
     amg               "ruge-stuben" (default) or "smoothed-aggregation"
+    max_coarse        size of the coarsest level, solved by a dense pseudo-inverse: a few hundred
+                      unknowns cut the Python cost of the deep levels of small grids
 
     Counters: ``builds`` (hierarchies built), ``setup_seconds`` (their total time),
     ``last_iterations``, ``last_residual`` (relative, true residual), ``converged``.
     """
 
-    def __init__(self, grid: StaggeredGrid, beta_u, beta_v, bc, *, amg: str = "ruge-stuben"):
+    def __init__(self, grid: StaggeredGrid, beta_u, beta_v, bc, *, amg: str = "ruge-stuben",
+                 max_coarse: int = 300):
         if amg not in AMG_METHODS:
             raise ValueError(f"amg must be one of {', '.join(AMG_METHODS)}, got {amg!r}")
         self.grid = grid
         self.amg = amg
+        self.max_coarse = int(max_coarse)
         self.codes = _side_codes(bc)
         self.bc = {s: dict(bc)[s] for s in SIDES}
         self.builds = 0
@@ -166,9 +170,10 @@ class PressureSolver:
             dirichlet_flux += self.beta_v[:, -1].sum()
         self.singular = dirichlet_flux == 0.0
         if self.amg == "ruge-stuben":
-            self.hierarchy = pyamg.ruge_stuben_solver(self.matrix, max_coarse=10)
+            self.hierarchy = pyamg.ruge_stuben_solver(self.matrix, max_coarse=self.max_coarse)
         else:
-            self.hierarchy = pyamg.smoothed_aggregation_solver(self.matrix, symmetry="symmetric", max_coarse=10)
+            self.hierarchy = pyamg.smoothed_aggregation_solver(self.matrix, symmetry="symmetric",
+                                                                max_coarse=self.max_coarse)
         self._precondition = self.hierarchy.aspreconditioner(cycle="V")
         self.builds += 1
         self.setup_seconds += _time.perf_counter() - start
