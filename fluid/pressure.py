@@ -89,6 +89,32 @@ def _assemble(beta_u, beta_v, dx, left, right, bottom, top):
     return rows[:m], cols[:m], vals[:m]
 
 
+@njit(cache=True)
+def _dot(a, b):
+    """a . b by a plain loop: a BLAS ddot spawns threads, which on a shared two-core machine wait on
+    each other (measured 9 ms instead of 0.07 ms for 262k entries under load)."""
+    s = 0.0
+    for k in range(a.size):
+        s += a[k] * b[k]
+    return s
+
+
+@njit(cache=True)
+def _dense_matvec(M, b):
+    """M b by plain loops (see _dot: no BLAS threads in the solve)."""
+    out = np.zeros(M.shape[0])
+    for i in range(M.shape[0]):
+        s = 0.0
+        for j in range(M.shape[1]):
+            s += M[i, j] * b[j]
+        out[i] = s
+    return out
+
+
+def _norm(a):
+    return np.sqrt(_dot(a, a))
+
+
 def _side_codes(bc) -> tuple[int, int, int, int]:
     kinds = dict(bc)
     for s in SIDES:
@@ -108,15 +134,14 @@ class PressureSolver:
                       (a zero face blocks the flux; isolated regions are not handled)
     bc                mapping side -> "neumann" | "dirichlet" | "periodic" for left, right, bottom, top
     amg               "ruge-stuben" (default) or "smoothed-aggregation"
-    max_coarse        size of the coarsest level, solved by a dense pseudo-inverse: a few hundred
-                      unknowns cut the Python cost of the deep levels of small grids
+    max_coarse        size of the coarsest level, solved by its dense pseudo-inverse
 
     Counters: ``builds`` (hierarchies built), ``setup_seconds`` (their total time),
     ``last_iterations``, ``last_residual`` (relative, true residual), ``converged``.
     """
 
     def __init__(self, grid: StaggeredGrid, beta_u, beta_v, bc, *, amg: str = "ruge-stuben",
-                 max_coarse: int = 300):
+                 max_coarse: int = 100):
         if amg not in AMG_METHODS:
             raise ValueError(f"amg must be one of {', '.join(AMG_METHODS)}, got {amg!r}")
         self.grid = grid
@@ -174,9 +199,32 @@ class PressureSolver:
         else:
             self.hierarchy = pyamg.smoothed_aggregation_solver(self.matrix, symmetry="symmetric",
                                                                 max_coarse=self.max_coarse)
-        self._precondition = self.hierarchy.aspreconditioner(cycle="V")
+        self._coarse_inverse = np.linalg.pinv(self.hierarchy.levels[-1].A.toarray())
         self.builds += 1
         self.setup_seconds += _time.perf_counter() - start
+
+    def _v_cycle(self, b: np.ndarray) -> np.ndarray:
+        """One V-cycle of the hierarchy from a zero guess: the (symmetric) preconditioner.
+
+        The recursion of pyamg's MultilevelSolver.solve, with the coarsest level solved by its
+        stored pseudo-inverse; written out so that no BLAS call (norms, dense solve) runs inside the
+        iteration (see _dot)."""
+        levels = self.hierarchy.levels
+        rhs = [b]
+        xs = []
+        for lvl in levels[:-1]:
+            x = np.zeros_like(rhs[-1])
+            lvl.presmoother(lvl.A, x, rhs[-1])
+            xs.append(x)
+            rhs.append(lvl.R @ (rhs[-1] - lvl.A @ x))
+        e = _dense_matvec(self._coarse_inverse, rhs[-1])
+        for k in range(len(levels) - 2, -1, -1):
+            lvl = levels[k]
+            x = xs[k]
+            x += lvl.P @ e
+            lvl.postsmoother(lvl.A, x, rhs[k])
+            e = x
+        return e
 
     def rebuild(self) -> None:
         """Rebuild the hierarchy for the current coefficients (to measure what reuse saves)."""
@@ -203,35 +251,35 @@ class PressureSolver:
             b = b - b.mean()
         x = np.zeros_like(b) if p0 is None else np.array(p0, dtype=np.float64).ravel()
         r = b - A @ x
-        tol = max(rtol * np.linalg.norm(b), atol)
+        tol = max(rtol * _norm(b), atol)
         it = 0
-        rnorm = np.linalg.norm(r)
+        rnorm = _norm(r)
         if rnorm > tol:
-            z = self._precondition @ r
+            z = self._v_cycle(r)
             if self.singular:
                 z -= z.mean()
             d = z.copy()
-            rz = r @ z
+            rz = _dot(r, z)
             while it < maxiter:
                 Ad = A @ d
-                alpha = rz / (d @ Ad)
+                alpha = rz / _dot(d, Ad)
                 x += alpha * d
                 r -= alpha * Ad
                 it += 1
-                rnorm = np.linalg.norm(r)
+                rnorm = _norm(r)
                 if rnorm <= tol:
                     break
-                z = self._precondition @ r
+                z = self._v_cycle(r)
                 if self.singular:
                     z -= z.mean()
-                rz_new = r @ z
+                rz_new = _dot(r, z)
                 d *= rz_new / rz
                 d += z
                 rz = rz_new
         if self.singular:
             x -= x.mean()
-        true_r = np.linalg.norm(b - A @ x)
-        bnorm = np.linalg.norm(b)
+        true_r = _norm(b - A @ x)
+        bnorm = _norm(b)
         self.last_iterations = it
         self.last_residual = float(true_r / bnorm) if bnorm > 0 else float(true_r)
         self.converged = bool(rnorm <= tol)
