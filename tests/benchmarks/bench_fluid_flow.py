@@ -57,7 +57,11 @@ def throughput(n, steps):
         model.advance(model.stable_dt())
     cells = n * n
     per_step, share = timed_steps(model, steps)
-    setup = model.pressure_solver.setup_seconds / model.pressure_solver.builds
+    setup = np.inf
+    for _ in range(3):
+        start = time.perf_counter()
+        model.pressure_solver.rebuild()
+        setup = min(setup, time.perf_counter() - start)
     its = model.pressure_iterations
     print(f"cavity {n}^2, Re 1000: {per_step * 1e3:.1f} ms/step = {cells / per_step / 1e6:.3f} M cell-steps/s; "
           f"pressure projection {100 * share:.0f}% of the step ({its} CG iterations in the last step's 2 solves)")
