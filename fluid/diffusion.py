@@ -9,8 +9,9 @@ whose wall neighbours are the ghost values of boundary.py (so a no-slip wall hal
 second order). Explicit, the forward-Euler stage is stable for nu dt/dx^2 <= 1/4 (the 2-D heat
 equation), which timestep.py combines with the advective limit. The explicit step is the cheaper
 choice while the viscous limit dx^2/(4 nu) is not far below the advective one dx/(2|u|), i.e. for a
-cell Reynolds number |u| dx/nu of order one or more: true of the Taylor-Green and cavity cases at
-Re = 100 on 64^2 cells (the two limits within a factor 1.1). For slow viscous flow it is not: the
+cell Reynolds number |u| dx/nu of order one or more: the two limits are about equal for the cavity at
+Re = 100 on 64^2 cells, and the viscous one is 10 times the advective one for Taylor-Green at
+Re = 100 on 64^2 cells. For slow viscous flow it is not: the
 Poiseuille case (cell Reynolds number 0.3) takes ~9,000 steps, 4 s, to reach steady state, where an
 implicit (Crank-Nicolson) viscous solve would take a few dozen steps. That is left for when a case
 needs it.
