@@ -24,6 +24,7 @@ import numpy as np
 from twophase.errors import BlowUpError
 from twophase.model import Field
 
+from .critical_pressure import critical_pressure_cells
 from .momentum_solve import PlasticMomentumSolver, WallFriction
 from .particles import Particles, seed_block
 from .strain_rate_operator import StrainRateOperator
@@ -32,16 +33,8 @@ from .walls import SIDES, clamp_particles, friction_faces, ghost_sign, prescribe
 from .yield_set import model_constants
 
 FRINGE_MASS_FRACTION = 0.1  # faces lighter than this share of a face at nu_min are surface fringe
+STALL_FRACTION = 1e-6  # a compaction-limited substep this much shorter than asked for stops the run
 COMPACTION_FRACTION = 0.5  # largest share of the remaining log-gap ln(nu_max/nu_p) one step may close
-
-
-def critical_pressure(nu, C, nu_min, nu_max):
-    """p_c(nu) = C (nu - nu_min) / (nu_max - nu) for nu_min < nu < nu_max, 0 below (report eq. 5), Pa."""
-    nu = np.asarray(nu, dtype=np.float64)
-    out = np.zeros_like(nu)
-    m = nu > nu_min
-    out[m] = C * (nu[m] - nu_min) / (nu_max - np.minimum(nu[m], nu_max * (1 - 1e-15)))
-    return out
 
 
 def extend_velocity(grid, u, known, wanted, sweeps=3):
@@ -155,6 +148,14 @@ class SolidsModel:
         remaining = dt
         while remaining > 1e-14 * max(dt, 1e-300):
             h = min(remaining, self._compaction_dt())
+            if h < STALL_FRACTION * dt:
+                P = self.particles
+                k = int(P.nu.argmax())
+                raise BlowUpError(
+                    f"solids step stalled at t={self.time:.6g} s: the particle at x={P.x[k]:.4g} m, y={P.y[k]:.4g} m "
+                    f"has nu = {P.nu[k]:.6f}, so close to nu_max={self.material.nu_max} that the compaction limit "
+                    f"asks for a step of {h:.3g} s; likely cause: compaction concentrated on a few particles "
+                    "(coarser dx, more particles per cell, or the critical-state model)")
             self._step_with_retry(h)
             remaining -= h
 
@@ -201,7 +202,7 @@ class SolidsModel:
         # stage 4: the rigid-plastic momentum solve
         nu_c = self.nu.ravel()
         nu_n = op.cell_to_node @ nu_c
-        p_c = critical_pressure(np.concatenate([nu_c, nu_n]), mat.C, mat.nu_min, mat.nu_max)
+        p_c, _ = critical_pressure_cells(np.concatenate([nu_c, nu_n]), mat)
         rho_b = mat.density * mat.nu_max
         r = self.penalty * rho_b * g.dx ** 2 / dt
         vscale = float(np.hypot(*self.gravity)) * dt + max(max(abs(a), abs(b)) for a, b in vel.values())

@@ -100,7 +100,7 @@ def project_pq(p0, q0, p_c, sin_phi, n_dil, n_com, model):
             if side == -1:
                 f_hi *= 0.5
             side = -1
-        if hi - lo < 1e-14 * b_tip or abs(f) <= 1e-15 * (p_c + abs(p0) + q0):
+        if hi - lo < 1e-14 * hi or abs(f) <= 1e-15 * (p_c + abs(p0) + q0):
             break
     return p, q
 

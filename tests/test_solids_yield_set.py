@@ -131,9 +131,7 @@ def test_model_constants_of_materials():
 
 
 # --- 2. properties of a projection ---------------------------------------------------------
-# (1.03, 1.03) is left out here (it fails, with and without the cut-off): see test_projection_n103_dilation_branch_* below
-CASES = [(nd, nc, MODEL_SS, cut) for nd, nc in ENVELOPES + [MFIX] for cut in (False, True)
-         if not (nd == 1.03 and nc == 1.03)] + [(2.0, 2.0, MODEL_CRITICAL, False)]
+CASES = [(nd, nc, MODEL_SS, cut) for nd, nc in ENVELOPES + [MFIX] for cut in (False, True)] + [(2.0, 2.0, MODEL_CRITICAL, False)]
 CASE_IDS = [f"n{nd:.3g}-{nc:.3g}-{'crit' if mod else 'ss'}-{'cut' if cut else 'nocut'}" for nd, nc, mod, cut in CASES]
 
 
@@ -258,9 +256,6 @@ X_N103 = np.array([-0.41235884, 0.20311913, -0.57910328, -0.43720583])   # p0 = 
 Y_N103 = np.array([-0.35284322, 0.30881435, -0.51828968, -0.35767125])
 
 
-@pytest.mark.xfail(strict=True, reason="yield_set.project_pq stops the root search in b at hi - lo < 1e-14 b_tip "
-                   "(absolute in b); for n = 1.03, p < 0.38 p_c has b < 1e-14, so the returned boundary point "
-                   "is not the closest one")
 def test_projection_n103_dilation_branch_is_the_closest_point():
     """P(y) is in K, so by the variational inequality <x - P(x), P(y) - P(x)> <= 0 and no point of the
     segment from P(x) to P(y) may be closer to x than P(x)."""

@@ -1,0 +1,120 @@
+"""Case passive-earth-pressure: a vertical wall pushed into a sand bed (report CHC-PR-072 section 3).
+
+Set-up (report; Fang, Chen & Wu 1994, ASCE JGE 120(8)): a rigid container L = 2 m long, soil
+H = 0.5 m deep at nu0 = 0.53, rho_s = 3000 kg/m^3 (unit weight gamma = nu0 rho_s g = 15.6 kN/m^3),
+phi = 31 deg, nu_min = 0.4, nu_max = 0.64, C = c' rho_s g L_ref with L_ref = 1 m; one vertical wall
+translates into the soil. The result is the coefficient of passive earth pressure
+
+    Kp = F_h / (1/2 gamma H^2)
+
+against the wall displacement S/H, F_h the horizontal force per unit width on the wall. References:
+Rankine (smooth wall, critical state) Kp = (1 + sin phi)/(1 - sin phi) = 3.12 at phi = 31 deg; with
+wall friction delta = 19.2 deg the horizontal component lies between Terzaghi's log-spiral 5.12 and
+Coulomb's 5.87 (targets.md).
+
+The frame of the wall. The model is rate independent and Galilean invariant, so the run is done in
+the frame moving with the wall: the wall stands at x = 0 and is measured exactly there (no moving
+staircase boundary in front of the instrumented wall), the soil arrives at -V, and the far end of
+the container is a wall (piston) moving at -V. The floor is free-slip, so its motion in this frame
+does not matter. S = V t.
+
+Recorded series: ``S_over_H``, ``Kp`` (from the reaction of the wall on the soil: the exact
+discrete momentum balance of the faces on the wall), ``wall_shear_ratio`` (vertical over
+horizontal wall force, tan of the mobilised wall friction).
+"""
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from cases.settings import Setting
+from solids.model import SolidsModel
+from twophase.scene import Block, Boundaries, Domain, GranularMaterial, Scene, TimeControl, Wall
+
+NAME = "passive-earth-pressure"
+SUMMARY = "wall pushed into a 0.5 m sand bed: Kp against S/H (report section 3, Figs. 4-7)"
+G = 9.81
+L_REF = 1.0  # m, the length scale of C = c' rho_s g L (report)
+
+SETTINGS = (
+    Setting("model", "srivastava-sundaresan", "", "frictional stress model", choices=("srivastava-sundaresan", "critical-state")),
+    Setting("n", 5.0, "", "envelope exponent n of report eq. 6-7", lo=1.0, lo_open=True),
+    Setting("n_rule", "fixed", "", "one n, or MFIX's switch (sqrt(3)/(2 sin phi) dilating, 1.03 compacting)", choices=("fixed", "mfix")),
+    Setting("c_prime", 0.5, "", "stiffness c' in C = c' rho_s g L, L = 1 m", lo=0.0, lo_open=True),
+    Setting("phi", 31.0, "deg", "angle of internal friction", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
+    Setting("wall_friction", 0.0, "deg", "friction angle delta between soil and the moving wall (0: smooth)", lo=0.0, hi=90.0, hi_open=True),
+    Setting("dx", 0.04, "m", "grid spacing (report: 0.02)", lo=0.005, hi=0.1),
+    Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step; report: 1e-4)", lo=0.0),
+    Setting("cfl", 0.5, "", "CFL number of the adaptive step", lo=0.0, hi=1.0, lo_open=True),
+    Setting("wall_speed", 0.05, "m/s", "speed of the wall into the soil (experiment 2.7e-4; the model is rate independent)", lo=0.0, lo_open=True),
+    Setting("end_displacement", 0.1, "", "run until S/H reaches this", lo=0.0, hi=0.5, lo_open=True),
+    Setting("depth", 0.5, "m", "soil depth H", lo=0.05, hi=5.0),
+    Setting("length", 2.0, "m", "container length", lo=0.1, hi=20.0),
+    Setting("nu0", 0.53, "", "initial solids fraction", lo=0.0, hi=1.0, lo_open=True, hi_open=True),
+    Setting("density", 3000.0, "kg/m^3", "density rho_s of the solid material", lo=0.0, lo_open=True),
+    Setting("nu_min", 0.4, "", "solids fraction below which the soil carries no stress", lo=0.0, hi=1.0, hi_open=True),
+    Setting("nu_max", 0.64, "", "maximum packing", lo=0.0, hi=1.0, lo_open=True, hi_open=True),
+    Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
+    Setting("outputs", 20, "", "number of outputs over the run", lo=1, hi=10000),
+    Setting("penalty", 10.0, "", "ALG2 penalty r in units of rho_s nu_max dx^2/dt", lo=0.0, lo_open=True),
+    Setting("tol", 1e-5, "", "ALG2 relative tolerance", lo=0.0, hi=0.1, lo_open=True),
+)
+
+
+def rankine_kp(phi_deg: float) -> float:
+    """Rankine's passive coefficient (1 + sin phi)/(1 - sin phi) (report eq. 8)."""
+    s = math.sin(math.radians(phi_deg))
+    return (1 + s) / (1 - s)
+
+
+def build(settings: dict):
+    s = settings
+    H, L, V, dx = s["depth"], s["length"], s["wall_speed"], s["dx"]
+    height = dx * math.ceil((H * 1.3) / dx - 1e-9)
+    length = dx * round(L / dx)
+    material = GranularMaterial(density=s["density"], phi_deg=s["phi"], stress_model=s["model"], n=s["n"],
+                                n_rule=s["n_rule"], nu_min=s["nu_min"], nu_max=s["nu_max"],
+                                C=s["c_prime"] * s["density"] * G * L_REF)
+    wall = Wall(kind="friction" if s["wall_friction"] > 0 else "free-slip", friction_deg=s["wall_friction"])
+    far_end = Wall(kind="free-slip", velocity=((0.0, -V, 0.0),))
+    end_time = s["end_displacement"] * H / V
+    scene = Scene(name=NAME, phases=("solids",), domain=Domain(length, height, dx), gravity=(0.0, -G),
+                  solids=material,
+                  boundaries=Boundaries(left=wall, right=far_end, bottom=Wall("free-slip"), top=Wall("free-slip")),
+                  blocks=(Block(0.0, length, 0.0, H, s["nu0"], (-V, 0.0)),),
+                  particles_per_cell=s["particles_per_cell"],
+                  time=TimeControl(end_time=end_time, dt=s["dt"], cfl=s["cfl"], output_interval=end_time / s["outputs"]))
+    model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"])
+    model.case_depth = H
+    model.case_speed = V
+    model.case_gamma = s["nu0"] * s["density"] * G
+    return scene, model
+
+
+def extra_series(model) -> dict:
+    H = model.case_depth
+    fx, fy = model.wall_force["left"]
+    return {"S_over_H": model.case_speed * model.time / H,
+            "Kp": fx / (0.5 * model.case_gamma * H * H),
+            "wall_shear_ratio": (fy / fx) if fx > 0 else 0.0}
+
+
+def steady_kp(result, start=0.5) -> float:
+    """Mean Kp over the last part of the run (S/H from start * end to the end)."""
+    s, kp = result.series["S_over_H"], result.series["Kp"]
+    m = s >= start * s.max()
+    return float(np.mean(kp[m]))
+
+
+def plot(result, out_dir) -> list[Path]:
+    from cases import passive_earth_figures as figs
+    return figs.single_run_figures(result, Path(out_dir))
+
+
+def run(out=None, progress=True, **settings):
+    """Run the case; settings as in SETTINGS (e.g. ``run(c_prime=0.5, dx=0.04)``). Returns a Result."""
+    from cases.runner import run_case
+    return run_case(sys.modules[__name__], settings, out=out, progress=progress)
