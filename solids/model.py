@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from twophase.errors import BlowUpError
+from twophase.errors import BlowUpError, InputError
 from twophase.model import Field
 
 from .critical_pressure import critical_pressure_cells
@@ -85,7 +85,6 @@ class SolidsModel:
         for side in SIDES:
             kind = scene.boundaries.side(side).kind
             if kind not in ("free-slip", "no-slip", "friction", "outflow"):
-                from twophase.errors import InputError
                 raise InputError(f"boundaries.{side}.kind = {kind!r} is not a solids wall: use free-slip, no-slip or friction")
         if particles is None:
             parts = [seed_block(b, self.grid.dx, scene.particles_per_cell, self.material.density) for b in scene.blocks]

@@ -124,7 +124,7 @@ class PlasticMomentumSolver:
         free = (~fixed) & (mass > max(m_tiny, mass_floor))
         # points are active when they carry stress and every face they read is known
         unknown_cols = ((~fixed) & ~free).astype(np.float64)
-        touches_unknown = (abs(B) @ unknown_cols).reshape(3, op.n_points).max(axis=0) > 0
+        touches_unknown = (op.B_abs @ unknown_cols).reshape(3, op.n_points).max(axis=0) > 0
         active = (p_c_points > 0.0) & ~touches_unknown
         rows_active = np.tile(active, 3)
         idx = np.flatnonzero(free)
@@ -152,7 +152,7 @@ class PlasticMomentumSolver:
             np.add.at(diag, wf[ok], rw * friction.length[ok])
         A = (sp.diags(diag) + r * (BtW @ Ba)).tocsc()
         lu = spla.splu(A)
-        rhs0 = diag[:] * 0.0 + mass[idx] / dt * u_star[idx]
+        rhs0 = mass[idx] / dt * u_star[idx]
         lam = self.lam
         gam = self.gamma
         n_act = int(active.sum())

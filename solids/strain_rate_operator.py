@@ -97,6 +97,7 @@ class StrainRateOperator:
         exx_n = Acn @ exx_c
         eyy_n = Acn @ eyy_c
         self.B = sp.vstack([exx_c, exx_n, eyy_c, eyy_n, exy_c, exy_n]).tocsr()
+        self.B_abs = abs(self.B)  # which faces each row reads (the solver's active-point test)
         self.cell_to_node = Acn.tocsr()
         self.node_to_cell = Anc.tocsr()
         # quadrature weights of the points (m^2 per unit depth), the mean of the two rules

@@ -38,14 +38,12 @@ PAD = 2  # ghost layers on each side of every padded transfer array
 
 @njit(cache=True, inline="always")
 def _bspline(xi):
-    """Base index and quadratic B-spline weights of the 3 points base, base+1, base+2 around xi
-    (xi in units of the point spacing, points at integers); also the offsets (point - xi)."""
+    """Base index, quadratic B-spline weights and offsets (point - xi) of the 3 points base,
+    base+1, base+2 around xi (xi in units of the point spacing, points at integers)."""
     base = int(math.floor(xi - 0.5))
     f = xi - base
-    w0 = 0.5 * (1.5 - f) ** 2
-    w1 = 0.75 - (f - 1.0) ** 2
-    w2 = 0.5 * (f - 0.5) ** 2
-    return base, w0, w1, w2, -f, 1.0 - f, 2.0 - f
+    weights = (0.5 * (1.5 - f) ** 2, 0.75 - (f - 1.0) ** 2, 0.5 * (f - 0.5) ** 2)
+    return base, weights, (-f, 1.0 - f, 2.0 - f)
 
 
 @njit(cache=True)
@@ -104,22 +102,11 @@ def particles_to_grid(xp, yp, up, vp, cup, cvp, mp, volp, dx, nx, ny, sign_u_xwa
     inv = 1.0 / dx
     for p in range(xp.shape[0]):
         m = mp[p]
-        xf = xp[p] * inv          # u faces along x, v faces along y: points at integers
-        xc = xp[p] * inv - 0.5    # cell centres
-        yf = yp[p] * inv
-        yc = yp[p] * inv - 0.5
-        bxf, ax0, ax1, ax2, dxf0, dxf1, dxf2 = _bspline(xf)
-        bxc, cx0, cx1, cx2, dxc0, dxc1, dxc2 = _bspline(xc)
-        byf, ay0, ay1, ay2, dyf0, dyf1, dyf2 = _bspline(yf)
-        byc, cy0, cy1, cy2, dyc0, dyc1, dyc2 = _bspline(yc)
-        wxf = (ax0, ax1, ax2)
-        wxc = (cx0, cx1, cx2)
-        wyf = (ay0, ay1, ay2)
-        wyc = (cy0, cy1, cy2)
-        oxf = (dxf0, dxf1, dxf2)
-        oxc = (dxc0, dxc1, dxc2)
-        oyf = (dyf0, dyf1, dyf2)
-        oyc = (dyc0, dyc1, dyc2)
+        # face-like points (u faces along x, v faces along y) at integers, cell-like at half
+        bxf, wxf, oxf = _bspline(xp[p] * inv)
+        bxc, wxc, oxc = _bspline(xp[p] * inv - 0.5)
+        byf, wyf, oyf = _bspline(yp[p] * inv)
+        byc, wyc, oyc = _bspline(yp[p] * inv - 0.5)
         for a in range(3):
             for b in range(3):
                 # u face (i dx, (j+1/2) dx)
@@ -154,18 +141,11 @@ def grid_to_particles(xp, yp, u_pad, v_pad, dx, up, vp, cup, cvp):
     inv = 1.0 / dx
     k = 4.0 / (dx * dx)
     for p in range(xp.shape[0]):
-        bxf, ax0, ax1, ax2, dxf0, dxf1, dxf2 = _bspline(xp[p] * inv)
-        bxc, cx0, cx1, cx2, dxc0, dxc1, dxc2 = _bspline(xp[p] * inv - 0.5)
-        byf, ay0, ay1, ay2, dyf0, dyf1, dyf2 = _bspline(yp[p] * inv)
-        byc, cy0, cy1, cy2, dyc0, dyc1, dyc2 = _bspline(yp[p] * inv - 0.5)
-        wxf = (ax0, ax1, ax2)
-        wxc = (cx0, cx1, cx2)
-        wyf = (ay0, ay1, ay2)
-        wyc = (cy0, cy1, cy2)
-        oxf = (dxf0, dxf1, dxf2)
-        oxc = (dxc0, dxc1, dxc2)
-        oyf = (dyf0, dyf1, dyf2)
-        oyc = (dyc0, dyc1, dyc2)
+        # face-like points (u faces along x, v faces along y) at integers, cell-like at half
+        bxf, wxf, oxf = _bspline(xp[p] * inv)
+        bxc, wxc, oxc = _bspline(xp[p] * inv - 0.5)
+        byf, wyf, oyf = _bspline(yp[p] * inv)
+        byc, wyc, oyc = _bspline(yp[p] * inv - 0.5)
         uu = 0.0
         vv = 0.0
         c0 = c1 = c2 = c3 = 0.0
