@@ -28,10 +28,11 @@ from .critical_pressure import critical_pressure_cells
 from .momentum_solve import PlasticMomentumSolver, WallFriction
 from .particles import Particles, seed_block
 from .strain_rate_operator import StrainRateOperator
-from .transfers import fill_ghosts, grid_to_particles, particles_to_grid
+from .transfers import cells_to_particles, fill_ghosts, grid_to_particles, particles_to_grid
 from .walls import SIDES, clamp_particles, friction_faces, ghost_sign, prescribed_faces, wall_velocities
 from .yield_set import model_constants
 
+FULL_CELL_FILL = 0.5  # a cell whose particles fill at least this share of it counts as full
 FRINGE_MASS_FRACTION = 0.1  # faces lighter than this share of a face at nu_min are surface fringe
 STALL_FRACTION = 1e-6  # a compaction-limited substep this much shorter than asked for stops the run
 COMPACTION_FRACTION = 0.5  # largest share of the remaining log-gap ln(nu_max/nu_p) one step may close
@@ -74,7 +75,7 @@ class SolidsModel:
     tol, max_iterations: ALG2 stopping rule (momentum_solve.PlasticMomentumSolver).
     """
 
-    def __init__(self, scene, penalty=1.0, tol=1e-5, max_iterations=400, particles: Particles | None = None):
+    def __init__(self, scene, penalty=10.0, tol=1e-5, max_iterations=400, particles: Particles | None = None):
         self.scene = scene
         self.grid = scene.grid()
         self.material = scene.solids
@@ -108,12 +109,16 @@ class SolidsModel:
     # --- stage 1 ----------------------------------------------------------------------------
     def _grid_state(self):
         g, P, rho = self.grid, self.particles, self.material.density
+        if getattr(self, "particle_divergence", None) is None or self.particle_divergence.shape != P.x.shape:
+            self.particle_divergence = np.zeros(P.count)  # (div v)_p of the last step (1/s)
         mu, pu, mv, pv, mc, vc = particles_to_grid(P.x, P.y, P.u, P.v, P.cu, P.cv, P.mass, P.volume(rho),
                                                    g.dx, g.nx, g.ny, -1.0, -1.0)
         self.mass_u, self.mass_v = mu, mv
         self.vel_u = np.divide(pu, mu, out=np.zeros_like(pu), where=mu > 0)
         self.vel_v = np.divide(pv, mv, out=np.zeros_like(pv), where=mv > 0)
-        self.nu = np.divide(mc / rho, np.maximum(vc, g.cell_volume), out=np.zeros_like(mc))
+        self.mass_fraction = mc / (rho * g.cell_volume)  # solids volume per cell volume (mass-based)
+        self.nu = np.divide(mc / rho, np.maximum(vc, FULL_CELL_FILL * g.cell_volume), out=np.zeros_like(mc))
+        np.minimum(self.nu, np.divide(mc / rho, vc, out=np.zeros_like(mc), where=vc > 0), out=self.nu)
 
     # --- the step -----------------------------------------------------------------------------
     def stable_dt(self) -> float:
@@ -129,13 +134,25 @@ class SolidsModel:
             dt = (-vmax + math.sqrt(vmax * vmax + 4 * gabs * cfl * dx)) / (2 * gabs)
         else:
             dt = cfl * dx / max(vmax, 1e-12)
-        return min(dt, self._compaction_dt())
+        h = self._compaction_dt()
+        if h < STALL_FRACTION * dt:
+            self._raise_stall(h)
+        return min(dt, h)
+
+    def _raise_stall(self, h):
+        P = self.particles
+        k = int(P.nu.argmax())
+        raise BlowUpError(
+            f"solids step stalled at t={self.time:.6g} s: the particle at x={P.x[k]:.4g} m, y={P.y[k]:.4g} m "
+            f"has nu = {P.nu[k]:.6f}, so close to nu_max={self.material.nu_max} that the compaction limit "
+            f"asks for a step of {h:.3g} s; likely cause: compaction concentrated on a few particles "
+            "(coarser dx, more particles per cell, or the critical-state model)")
 
     def _compaction_dt(self) -> float:
         P, nu_max = self.particles, self.material.nu_max
         if not P.count:
             return math.inf
-        div = P.cu[:, 0] + P.cv[:, 1]
+        div = self.particle_divergence
         m = div < 0
         if not m.any():
             return math.inf
@@ -148,20 +165,15 @@ class SolidsModel:
         while remaining > 1e-14 * max(dt, 1e-300):
             h = min(remaining, self._compaction_dt())
             if h < STALL_FRACTION * dt:
-                P = self.particles
-                k = int(P.nu.argmax())
-                raise BlowUpError(
-                    f"solids step stalled at t={self.time:.6g} s: the particle at x={P.x[k]:.4g} m, y={P.y[k]:.4g} m "
-                    f"has nu = {P.nu[k]:.6f}, so close to nu_max={self.material.nu_max} that the compaction limit "
-                    f"asks for a step of {h:.3g} s; likely cause: compaction concentrated on a few particles "
-                    "(coarser dx, more particles per cell, or the critical-state model)")
+                self._raise_stall(h)
             self._step_with_retry(h)
             remaining -= h
 
     def _step_with_retry(self, dt):
         nu_max = self.material.nu_max
         for attempt in range(4):
-            saved = (self.particles.copy(), self.solver.lam.copy(), self.solver.gamma.copy(), dict(self.offsets))
+            saved = (self.particles.copy(), self.solver.lam.copy(), self.solver.gamma.copy(), dict(self.offsets),
+                     self.particle_divergence.copy())
             self._step(dt)
             P = self.particles
             bad = ~np.isfinite(P.x) | ~np.isfinite(P.u) | ~np.isfinite(P.v) | (P.nu >= nu_max)
@@ -171,7 +183,7 @@ class SolidsModel:
                 return
             k = int(np.flatnonzero(bad)[0])
             where = f"particle at x={saved[0].x[k]:.4g} m, y={saved[0].y[k]:.4g} m"
-            self.particles, self.solver.lam, self.solver.gamma, self.offsets = saved
+            self.particles, self.solver.lam, self.solver.gamma, self.offsets, self.particle_divergence = saved
             self._grid_state()
             dt *= 0.25
         raise BlowUpError(f"solids step failed at t={self.time:.6g} s near the {where}: "
@@ -208,7 +220,7 @@ class SolidsModel:
         floor = FRINGE_MASS_FRACTION * mat.density * mat.nu_min * g.cell_volume
         u, stats, solved = self.solver.solve(mass, u_star, fixed, u_fixed, p_c, e0, dt, r, friction,
                                              velocity_scale=vscale, mass_floor=floor)
-        u = extend_velocity(g, u, solved | fixed, mass > 0)
+        u = extend_velocity(g, u, solved, ~fixed)  # fringe faces and a few layers of air, from the material
         react = self.solver.reaction(mass, u, u_star, dt)
         self._record_forces(react)
         self.last = {"iterations": stats.iterations, "converged": stats.converged, "dt": dt}
@@ -223,9 +235,15 @@ class SolidsModel:
         v_pad = fill_ghosts(vg, True, False, ((s["left"], vel["left"][1]), (s["right"], vel["right"][1])),
                             ((-1.0, vel["bottom"][0]), (-1.0, -vel["top"][0])))
         grid_to_particles(P.x, P.y, u_pad, v_pad, g.dx, P.u, P.v, P.cu, P.cv)
+        # continuity on the particles with the divergence the momentum step solved for: the cell
+        # divergence (the one the yield set constrains), interpolated, so that the particles of a
+        # cell compact together and nu_p cannot run away from the nu that carries the stress
+        div_c = (ug[1:, :] - ug[:-1, :] + vg[:, 1:] - vg[:, :-1]) / g.dx
+        sym = ((1.0, 0.0), (1.0, 0.0))
+        cells_to_particles(P.x, P.y, fill_ghosts(div_c, True, True, sym, sym), g.dx, self.particle_divergence)
         P.x += dt * P.u
         P.y += dt * P.v
-        P.nu *= np.exp(-dt * (P.cu[:, 0] + P.cv[:, 1]))
+        P.nu *= np.exp(-dt * self.particle_divergence)
         # stage 6
         clamp_particles(P.x, P.y, g, self.offsets)
 
@@ -271,6 +289,7 @@ class SolidsModel:
         p = -(sxx + syy + szz) / 3.0
         out = {
             "nu": Field(self.nu, "cell", ""),
+            "mass_fraction": Field(self.mass_fraction, "cell", ""),
             "pressure": Field(p, "cell", "Pa"),
             "stress_xx": Field(sxx, "cell", "Pa"),
             "stress_yy": Field(syy, "cell", "Pa"),
@@ -297,6 +316,7 @@ class SolidsModel:
 
     def get_state(self) -> dict:
         st = {f"particles/{k}": v for k, v in self.particles.as_dict().items()}
+        st["particle_divergence"] = self.particle_divergence.copy()
         st["stress"] = self.solver.lam.copy()
         st["gamma"] = self.solver.gamma.copy()
         st["offsets"] = np.array([self.offsets[s] for s in SIDES])
@@ -312,3 +332,4 @@ class SolidsModel:
         self.time = float(st["time"])
         self.step_count = int(st["step_count"])
         self._grid_state()
+        self.particle_divergence = np.array(st["particle_divergence"], dtype=np.float64)

@@ -19,8 +19,10 @@ up to the wall; the mirror of a normal velocity component is reversed. In grid -
 points outside are filled from the boundary condition (see :func:`fill_ghosts`).
 
 Cell quantities for the stress: the solids mass and the particle bulk volume per cell, from which
-the solids fraction nu = (sum w m_p / rho_s) / max(V_cell, sum w V_p): the mass fraction where the
-cell is partly filled (a free surface), the particles' own fraction where it is full.
+solids/model.py forms the stress-carrying fraction nu = (sum w m_p / rho_s) / max(V_cell/2, sum w V_p),
+capped by the particles' own fraction: a cell at least half filled by particles counts as full (so
+a dense front or surface cell resists compaction as its particles do); below that it thins out
+towards the free surface.
 
 The scatter is serial: race-free by construction (numba has no CPU atomics), and at the particle
 counts of these cases (1e4-1e5) it costs a few ms per step against the tens of ms of the momentum
@@ -197,3 +199,19 @@ def fill_ghosts(a, cellike_x, cellike_y, x_rule, y_rule):
         s, val = y_rule[0] if j < 0 else y_rule[1]
         out[:, J] = s * out[:, mj + PAD] + (1.0 - s) * val
     return out
+
+
+@njit(cache=True)
+def cells_to_particles(xp, yp, c_pad, dx, out):
+    """Interpolate a cell-centred field (padded by PAD ghosts, filled by fill_ghosts) to the
+    particles with the quadratic B-spline, into out."""
+    P = PAD
+    inv = 1.0 / dx
+    for p in range(xp.shape[0]):
+        bx, wx, _ = _bspline(xp[p] * inv - 0.5)
+        by, wy, _ = _bspline(yp[p] * inv - 0.5)
+        acc = 0.0
+        for a in range(3):
+            for b in range(3):
+                acc += wx[a] * wy[b] * c_pad[bx + a + P, by + b + P]
+        out[p] = acc

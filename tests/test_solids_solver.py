@@ -24,8 +24,10 @@ def layer_scene(model):
 
 
 def collapse_scene(**kw):
+    # a no-slip floor: on a frictionless floor no heap can stand (its base slides out)
     return tp.Scene(solids=material(phi_deg=30, **kw), domain=tp.Domain(0.6, 0.3, 0.05),
-                    blocks=(tp.Block(0, 0.1, 0, 0.2, 0.55),), time=tp.TimeControl(end_time=2))
+                    blocks=(tp.Block(0, 0.1, 0, 0.2, 0.55),), boundaries=tp.Boundaries(bottom=tp.Wall("no-slip")),
+                    time=tp.TimeControl(end_time=2))
 
 
 # --- (a) a stagnant layer on a floor -------------------------------------------------------------
@@ -42,10 +44,11 @@ def test_stagnant_layer_settles_and_carries_its_weight(model):
     assert d["max_speed"] < 1e-4
     weight = float(m.particles.mass.sum()) * G
     assert d["force_y_bottom"] == pytest.approx(weight, rel=1e-2)
-    # sigma_yy at the cell centres follows the overburden rho_s g int nu dz (cell nu, midpoint rule)
+    # sigma_yy at the cell centres follows the overburden rho_s g int nu dz (the mass-based cell
+    # fraction, midpoint rule)
     sxx, syy, szz, sxy = m.cell_stress()
     dx = m.grid.dx
-    nu = m.nu
+    nu = m.mass_fraction
     i = m.grid.nx // 2
     for j in range(1, 4):                      # away from the floor cell, below the surface cells
         over = RHO * G * (0.5 * nu[i, j] + nu[i, j + 1:].sum()) * dx
@@ -57,11 +60,11 @@ def test_stagnant_layer_settles_and_carries_its_weight(model):
 # --- (b), (d) the column collapse ----------------------------------------------------------------
 @pytest.fixture(scope="module")
 def collapse():
-    """Run the collapse for at most 70 steps of dt <= 1e-2 s (or to 1.2 s), recording mass and nu."""
-    m = SolidsModel(collapse_scene(), tol=1e-4, max_iterations=60)
+    """Run the collapse for at most 150 steps of dt <= 1e-2 s (or to 1.2 s), recording mass and nu."""
+    m = SolidsModel(collapse_scene(), tol=1e-4, max_iterations=200)
     m0 = float(m.particles.mass.sum())
     hist = []
-    for _ in range(70):
+    for _ in range(150):
         if m.time >= 1.2:
             break
         m.advance(min(m.stable_dt(), 1e-2))
@@ -83,9 +86,6 @@ def test_collapse_conserves_mass_keeps_nu_below_max_and_finite(collapse):
     assert m.check() is None
 
 
-@pytest.mark.xfail(strict=True, reason="solids/model.py _compaction_dt: one particle at the spreading front "
-                   "(x~0.13 m, y~0.06 m) keeps a particle divergence of ~-3/s while its cell's nu stays ~0.52; "
-                   "nu_p creeps to nu_max, the step halves every step and the run stalls at t~0.32 s")
 def test_collapse_ends_at_rest_with_a_slope_near_phi(collapse):
     m, m0, hist = collapse
     assert m.time >= 1.2, f"the run stalled at t={m.time:.4g} s (last dt {hist[-1][0] - hist[-2][0]:.3g} s)"
