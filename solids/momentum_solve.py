@@ -40,33 +40,25 @@ from numba import njit, prange
 
 from .yield_set import project_stress
 
+BALANCE_EVERY = 20  # iterations between residual-balancing checks of the penalty r
+
 
 @njit(cache=True, parallel=True)
 def _project_all(lam, eps, r, p_c, active, sin_phi, n_dil, n_com, model, cutoff, out_gamma):
     """lam <- proj_K(lam + r eps) at every active point; gamma = eps + (lam_old - lam_new)/r.
 
-    lam, out_gamma: (n_points, 4) as (xx, yy, zz, xy); eps: (n_points, 3) as (xx, yy, xy)."""
+    lam, eps, out_gamma: (n_points, 4) as (xx, yy, zz, xy)."""
     for k in prange(lam.shape[0]):
         if not active[k]:
-            lam[k, 0] = lam[k, 1] = lam[k, 2] = lam[k, 3] = 0.0
-            out_gamma[k, 0] = eps[k, 0]
-            out_gamma[k, 1] = eps[k, 1]
-            out_gamma[k, 2] = 0.0
-            out_gamma[k, 3] = eps[k, 2]
+            for c in range(4):
+                lam[k, c] = 0.0
+                out_gamma[k, c] = eps[k, c]
             continue
-        txx = lam[k, 0] + r * eps[k, 0]
-        tyy = lam[k, 1] + r * eps[k, 1]
-        tzz = lam[k, 2]
-        txy = lam[k, 3] + r * eps[k, 2]
-        sxx, syy, szz, sxy = project_stress(txx, tyy, tzz, txy, p_c[k], sin_phi, n_dil, n_com, model, cutoff)
-        out_gamma[k, 0] = eps[k, 0] + (lam[k, 0] - sxx) / r
-        out_gamma[k, 1] = eps[k, 1] + (lam[k, 1] - syy) / r
-        out_gamma[k, 2] = (lam[k, 2] - szz) / r
-        out_gamma[k, 3] = eps[k, 2] + (lam[k, 3] - sxy) / r
-        lam[k, 0] = sxx
-        lam[k, 1] = syy
-        lam[k, 2] = szz
-        lam[k, 3] = sxy
+        s = project_stress(lam[k, 0] + r * eps[k, 0], lam[k, 1] + r * eps[k, 1], lam[k, 2] + r * eps[k, 2],
+                           lam[k, 3] + r * eps[k, 3], p_c[k], sin_phi, n_dil, n_com, model, cutoff)
+        for c in range(4):
+            out_gamma[k, c] = eps[k, c] + (lam[k, c] - s[c]) / r
+            lam[k, c] = s[c]
 
 
 @dataclass
@@ -98,10 +90,13 @@ class PlasticMomentumSolver:
 
     tol: relative tolerance on the velocity change per iteration and on |B u + e0 - gamma|
     max_iterations: cap per step (the result of the last iterate is used, flagged unconverged)
+    relaxation: over-relaxation alpha in [1, 2) of the splitting (1 is plain ALG2)
     """
 
-    def __init__(self, op, constants, tol=1e-5, max_iterations=400):
+    def __init__(self, op, constants, tol=1e-5, max_iterations=400, relaxation=1.6):
         self.op = op
+        self.relaxation = relaxation
+        self.r_factor = 1.0  # multiplier on the caller's r found by residual balancing
         self.sin_phi, self.n_dil, self.n_com, self.model, self.cutoff = constants
         self.tol = tol
         self.max_iterations = max_iterations
@@ -147,11 +142,16 @@ class PlasticMomentumSolver:
             wf = pos[friction.faces]
             ok = wf >= 0
             nf = int(ok.sum())
-            diag = diag.copy()
-            rw = r / op.dx
-            np.add.at(diag, wf[ok], rw * friction.length[ok])
-        A = (sp.diags(diag) + r * (BtW @ Ba)).tocsc()
-        lu = spla.splu(A)
+        BtWB = (BtW @ Ba).tocsc()
+        r *= self.r_factor  # the balance found in earlier steps
+
+        def factorise(r):
+            d = diag.copy()
+            if nf:
+                np.add.at(d, wf[ok], (r / op.dx) * friction.length[ok])
+            return spla.splu((sp.diags(d) + r * BtWB).tocsc(), permc_spec="MMD_AT_PLUS_A")
+
+        lu = factorise(r)
         rhs0 = mass[idx] / dt * u_star[idx]
         lam = self.lam
         gam = self.gamma
@@ -159,10 +159,14 @@ class PlasticMomentumSolver:
         # warm start: points that just became active start from zero stress
         lam[~active] = 0.0
         eps_pts = np.zeros((op.n_points, 3))
+        eps_hat = np.zeros((op.n_points, 4))
+        alpha = self.relaxation
         lam_rows = np.zeros(3 * op.n_points)
         u_a = u_full[idx].copy()
         stats = SolveStats(0, False, math.inf, math.inf)
         for it in range(1, self.max_iterations + 1):
+            rw = r / op.dx
+            gam_prev = gam[:, [0, 1, 3]].copy() if it % BALANCE_EVERY == 0 else None
             lam_rows[:] = op.to_rows(lam[:, [0, 1, 3]])
             gam_rows = op.to_rows(gam[:, [0, 1, 3]])
             la = lam_rows[rows_active]
@@ -178,7 +182,10 @@ class PlasticMomentumSolver:
             eps_rows = np.zeros(3 * op.n_points)
             eps_rows[rows_active] = Ba @ u_a + e_fixed
             eps_pts[:] = op.to_points(eps_rows)
-            _project_all(lam, eps_pts, r, p_c_points, active, self.sin_phi, self.n_dil, self.n_com,
+            # over-relaxation (Eckstein & Bertsekas 1992): project at alpha B u + (1 - alpha) gamma
+            eps_hat[:, [0, 1, 3]] = alpha * eps_pts + (1.0 - alpha) * gam[:, [0, 1, 3]]
+            eps_hat[:, 2] = (1.0 - alpha) * gam[:, 2]
+            _project_all(lam, eps_hat, r, p_c_points, active, self.sin_phi, self.n_dil, self.n_com,
                          self.model, self.cutoff, gam)
             if nf:
                 slip = u_a[wf[ok]] - friction.U[ok]
@@ -194,6 +201,16 @@ class PlasticMomentumSolver:
             if du <= self.tol * scale and primal * op.dx <= self.tol * scale:
                 stats.converged = True
                 break
+            if gam_prev is not None and n_act:
+                # residual balancing (Boyd et al. 2011, section 3.4.1): keep the primal residual
+                # |B u - gamma| and the dual one |gamma - gamma_prev| within a factor 10
+                dual = float(np.abs((gam[:, [0, 1, 3]] - gam_prev)[active]).max())
+                if primal > 10.0 * dual or dual > 10.0 * primal:
+                    f = 2.0 if primal > dual else 0.5
+                    r *= f
+                    self.r_factor *= f
+                    lu = factorise(r)
+        self.r = r
         u = u_full.copy()
         u[idx] = u_a
         self.active = active
