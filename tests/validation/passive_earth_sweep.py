@@ -1,0 +1,59 @@
+"""Passive earth pressure parameter study (report Figs. 4 and 7) — a validation run, not a test.
+
+    python tests/validation/passive_earth_sweep.py [--dx 0.04] [--out runs/passive-sweep]
+
+Runs the case for c' = 0.4, 0.5, 0.7 at n = 5 (Fig. 4), for n = 1.03, sqrt(3)/(2 sin phi), 2, 5 and
+the critical-state model at c' = 0.5 (Fig. 7), and at two wall speeds a factor 4 apart; prints the
+steady Kp of each (mean over the second half of the run) with the wall time, and draws the overlays.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from pathlib import Path
+
+from cases import passive_earth_pressure as pep
+from cases.passive_earth_figures import compare_kp
+from cases.runner import run_case
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--dx", default="0.04")
+    ap.add_argument("--out", default="runs/passive-sweep")
+    args = ap.parse_args()
+    out = Path(args.out)
+    n_ss = math.sqrt(3) / (2 * math.sin(math.radians(31)))
+    runs = {
+        "c'=0.4": {"c_prime": 0.4}, "c'=0.5": {"c_prime": 0.5}, "c'=0.7": {"c_prime": 0.7},
+        "n=1.03": {"n": 1.03}, f"n={n_ss:.3f}": {"n": n_ss}, "n=2": {"n": 2.0},
+        "critical-state": {"model": "critical-state"},
+        "c'=0.5, V=0.2 m/s": {"wall_speed": 0.2},
+    }
+    results = {}
+    print(f"{'run':22s} {'steady Kp':>10s} {'max nu':>8s} {'steps':>6s} {'wall s':>7s}")
+    for label, kw in runs.items():
+        settings = {"dx": args.dx, **{k: str(v) for k, v in kw.items()}}
+        t0 = time.perf_counter()
+        try:
+            res = run_case(pep, settings, out=out / label.replace(" ", "").replace(",", "_").replace("'", ""),
+                           progress=False, plot=False)
+        except Exception as err:  # a run that stops is reported, the study goes on
+            print(f"{label:22s} stopped: {str(err).splitlines()[0][:90]}")
+            continue
+        results[label] = res
+        print(f"{label:22s} {pep.steady_kp(res):10.3f} {res.series['max_nu'].max():8.4f} "
+              f"{int(res.attrs.get('steps', 0)):6d} {time.perf_counter() - t0:7.1f}", flush=True)
+    print(f"Rankine (1 + sin phi)/(1 - sin phi) = {pep.rankine_kp(31.0):.3f}")
+    fig4 = [k for k in ("c'=0.4", "c'=0.5", "c'=0.7") if k in results]
+    fig7 = [k for k in ("n=1.03", f"n={n_ss:.3f}", "n=2", "c'=0.5", "critical-state") if k in results]
+    if fig4:
+        print("wrote", compare_kp([results[k] for k in fig4], fig4, out / "figure4_kp_cprime.png"))
+    if fig7:
+        print("wrote", compare_kp([results[k] for k in fig7], [k.replace("c'=0.5", "n=5") for k in fig7],
+                                  out / "figure7_kp_n.png"))
+
+
+if __name__ == "__main__":
+    main()
