@@ -57,6 +57,9 @@ SETTINGS = (
     Setting("density", 3000.0, "kg/m^3", "density rho_s of the solid material", lo=0.0, lo_open=True),
     Setting("nu_min", 0.4, "", "solids fraction below which the soil carries no stress", lo=0.0, hi=1.0, hi_open=True),
     Setting("nu_max", 0.64, "", "maximum packing", lo=0.0, hi=1.0, lo_open=True, hi_open=True),
+    Setting("initial_profile", "auto", "", "initial nu: uniform nu0 (the report), geostatic (p_c(nu) = the at-rest "
+            "pressure, K0 = 1 - sin phi, so the critical-state bed starts at rest), auto (geostatic for critical-state)",
+            choices=("auto", "uniform", "geostatic")),
     Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
     Setting("outputs", 20, "", "number of outputs over the run", lo=1, hi=10000),
     Setting("penalty", 10.0, "", "ALG2 penalty r in units of rho_s nu_max dx^2/dt", lo=0.0, lo_open=True),
@@ -81,17 +84,54 @@ def build(settings: dict):
     wall = Wall(kind="friction" if s["wall_friction"] > 0 else "free-slip", friction_deg=s["wall_friction"])
     far_end = Wall(kind="free-slip", velocity=((0.0, -V, 0.0),))
     end_time = s["end_displacement"] * H / V
+    profile = s["initial_profile"]
+    if profile == "auto":
+        profile = "geostatic" if s["model"] == "critical-state" else "uniform"
+    rows = (geostatic_rows(material, H, dx / s["particles_per_cell"], s["phi"]) if profile == "geostatic"
+            else [(0.0, H, s["nu0"])])
+    blocks = tuple(Block(0.0, length, y0, y1, nu, (-V, 0.0)) for y0, y1, nu in rows)
     scene = Scene(name=NAME, phases=("solids",), domain=Domain(length, height, dx), gravity=(0.0, -G),
                   solids=material,
                   boundaries=Boundaries(left=wall, right=far_end, bottom=Wall("free-slip"), top=Wall("free-slip")),
-                  blocks=(Block(0.0, length, 0.0, H, s["nu0"], (-V, 0.0)),),
+                  blocks=blocks,
                   particles_per_cell=s["particles_per_cell"],
                   time=TimeControl(end_time=end_time, dt=s["dt"], cfl=s["cfl"], output_interval=end_time / s["outputs"]))
     model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"])
     model.case_depth = H
     model.case_speed = V
-    model.case_gamma = s["nu0"] * s["density"] * G
+    model.case_gamma = effective_unit_weight(rows, s["density"], H)
     return scene, model
+
+
+def geostatic_rows(material, H, h, phi_deg):
+    """Rows (y0, y1, nu) of height h whose critical pressure equals the at-rest mean stress
+    p = sigma_v (1 + 2 K0)/3, K0 = 1 - sin phi (Jaky), sigma_v the weight above: the inverse of
+    report eq. 5, nu = (p nu_max + C nu_min)/(C + p), integrated down from the surface."""
+    k0 = 1.0 - math.sin(math.radians(phi_deg))
+    rho, C = material.density, material.C
+    n = max(int(round(H / h)), 1)
+    h = H / n
+    rows, above = [], 0.0
+    for k in range(n):
+        y1 = H - k * h
+        nu = material.nu_min
+        for _ in range(50):  # the row's own half weight depends on its nu
+            p = (above + 0.5 * rho * G * nu * h) * (1.0 + 2.0 * k0) / 3.0
+            nu = (p * material.nu_max + C * material.nu_min) / (C + p)
+        rows.append((y1 - h, y1, nu))
+        above += rho * G * nu * h
+    return rows[::-1]
+
+
+def effective_unit_weight(rows, density, H):
+    """gamma with (1/2) gamma H^2 = integral over depth of the overburden sigma_v (N/m^3): the
+    report's initial unit weight nu0 rho_s g for a uniform bed."""
+    integral, above = 0.0, 0.0
+    for y0, y1, nu in sorted(rows, key=lambda r: -r[1]):
+        w = density * G * nu * (y1 - y0)
+        integral += (above + 0.5 * w) * (y1 - y0)
+        above += w
+    return 2.0 * integral / (H * H)
 
 
 def extra_series(model) -> dict:

@@ -1,0 +1,53 @@
+"""The passive-earth-pressure case on a coarse grid (dx = 0.1 m): properties the report states
+(Kp rises with c', section 3 / Fig. 4) and the conservation every solids run must keep."""
+import numpy as np
+import pytest
+
+from cases import passive_earth_pressure as pep
+from cases.runner import run_case
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    out = tmp_path_factory.mktemp("pep")
+    return {c: run_case(pep, {"dx": 0.1, "c_prime": c, "outputs": 5}, out=out / f"c{c}", progress=False,
+                        plot=(c == 0.4))
+            for c in (0.4, 0.7)}
+
+
+def test_kp_grows_with_c_prime_and_is_passive(runs):
+    k4, k7 = pep.steady_kp(runs[0.4]), pep.steady_kp(runs[0.7])
+    assert k4 > 1.0 and k7 > 1.0  # the wall pushes: passive, horizontal stress above vertical
+    assert k4 < k7
+
+
+def test_mass_conserved_and_nu_below_nu_max(runs):
+    for res in runs.values():
+        m = res.series["solids_mass"]
+        assert np.all(np.abs(m - m[0]) <= 1e-12 * m[0])
+        assert res.series["max_nu"].max() < float(res.settings["nu_max"])
+
+
+def test_series_and_figures_written(runs):
+    res = runs[0.4]
+    s = res.series
+    assert s["S_over_H"][-1] == pytest.approx(0.1, rel=1e-9)
+    assert np.all(np.isfinite(s["Kp"]))
+    assert {p.name for p in res.figures} == {"kp.png", "wall_stress.png", "envelope.png"}
+
+
+def test_geostatic_profile_balances_p_c_with_the_at_rest_pressure():
+    """Each geostatic row's p_c(nu) (report eq. 5) equals sigma_v (1 + 2 K0)/3 at its centre."""
+    from cases.settings import resolve
+    from solids.critical_pressure import critical_pressure_cells
+    import math
+    s = resolve(pep.SETTINGS, {"model": "critical-state"})
+    scene, _ = pep.build(s)
+    rows = sorted(((b.y0, b.y1, b.nu) for b in scene.blocks), key=lambda r: -r[1])
+    k0 = 1 - math.sin(math.radians(s["phi"]))
+    above = 0.0
+    for y0, y1, nu in rows:
+        w = s["density"] * 9.81 * nu * (y1 - y0)
+        p_c, _ = critical_pressure_cells(np.array([nu]), scene.solids)
+        assert p_c[0] == pytest.approx((above + 0.5 * w) * (1 + 2 * k0) / 3, rel=1e-9)
+        above += w
