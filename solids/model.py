@@ -154,6 +154,9 @@ class SolidsModel:
             return math.inf
         div = self.particle_divergence
         m = div < 0
+        stressed = getattr(self, "particle_stressed", None)
+        if stressed is not None and stressed.shape == div.shape:
+            m &= stressed | (P.nu < self.material.nu_min)
         if not m.any():
             return math.inf
         gap = np.log(nu_max / P.nu[m])
@@ -173,7 +176,7 @@ class SolidsModel:
         nu_max = self.material.nu_max
         for attempt in range(4):
             saved = (self.particles.copy(), self.solver.lam.copy(), self.solver.gamma.copy(), dict(self.offsets),
-                     self.particle_divergence.copy())
+                     self.particle_divergence.copy(), getattr(self, "particle_stressed", None))
             self._step(dt)
             P = self.particles
             bad = ~np.isfinite(P.x) | ~np.isfinite(P.u) | ~np.isfinite(P.v) | (P.nu >= nu_max)
@@ -183,7 +186,8 @@ class SolidsModel:
                 return
             k = int(np.flatnonzero(bad)[0])
             where = f"particle at x={saved[0].x[k]:.4g} m, y={saved[0].y[k]:.4g} m"
-            self.particles, self.solver.lam, self.solver.gamma, self.offsets, self.particle_divergence = saved
+            (self.particles, self.solver.lam, self.solver.gamma, self.offsets, self.particle_divergence,
+             self.particle_stressed) = saved
             self._grid_state()
             dt *= 0.25
         raise BlowUpError(f"solids step failed at t={self.time:.6g} s near the {where}: "
@@ -241,9 +245,21 @@ class SolidsModel:
         div_c = (ug[1:, :] - ug[:-1, :] + vg[:, 1:] - vg[:, :-1]) / g.dx
         sym = ((1.0, 0.0), (1.0, 0.0))
         cells_to_particles(P.x, P.y, fill_ghosts(div_c, True, True, sym, sym), g.dx, self.particle_divergence)
+        # a particle whose cell carries no stress (a fringe cell at a free surface or a front, where
+        # the grid divergence measures the filling of empty space rather than packing) compacts at
+        # most to the mid packing (nu_min + nu_max)/2: packing the material further needs the
+        # pressure p_c(nu) of eq. 5, which a stress-free cell cannot supply. Without this bound a
+        # surface particle was driven to nu_max while its cell stayed below nu_min (measured).
+        # Mass is untouched: only the particle's bulk volume m_p / (rho_s nu_p) is concerned.
+        ic, jc = g.cell_of(P.x, P.y)
+        stressed = self.solver.active[ic * g.ny + jc]
+        self.particle_stressed = stressed
+        nu_new = P.nu * np.exp(-dt * self.particle_divergence)
+        free = ~stressed & (nu_new > P.nu)
+        nu_new[free] = np.minimum(nu_new[free], np.maximum(P.nu[free], 0.5 * (mat.nu_min + mat.nu_max)))
         P.x += dt * P.u
         P.y += dt * P.v
-        P.nu *= np.exp(-dt * self.particle_divergence)
+        P.nu[:] = nu_new
         # stage 6
         clamp_particles(P.x, P.y, g, self.offsets)
 
@@ -317,8 +333,13 @@ class SolidsModel:
     def get_state(self) -> dict:
         st = {f"particles/{k}": v for k, v in self.particles.as_dict().items()}
         st["particle_divergence"] = self.particle_divergence.copy()
+        if getattr(self, "particle_stressed", None) is not None:
+            st["particle_stressed"] = self.particle_stressed.astype(np.uint8)
         st["stress"] = self.solver.lam.copy()
         st["gamma"] = self.solver.gamma.copy()
+        st["penalty_factor"] = np.array(self.solver.r_factor)
+        st["wall_traction"] = self.solver.lam_wall.copy()
+        st["wall_slip"] = self.solver.gamma_wall.copy()
         st["offsets"] = np.array([self.offsets[s] for s in SIDES])
         st["time"] = np.array(self.time)
         st["step_count"] = np.array(self.step_count)
@@ -328,8 +349,14 @@ class SolidsModel:
         self.particles = Particles.from_dict({k.split("/", 1)[1]: v for k, v in st.items() if k.startswith("particles/")})
         self.solver.lam = np.array(st["stress"], dtype=np.float64)
         self.solver.gamma = np.array(st["gamma"], dtype=np.float64)
+        if "penalty_factor" in st:
+            self.solver.r_factor = float(st["penalty_factor"])
+            self.solver.lam_wall = np.array(st["wall_traction"], dtype=np.float64)
+            self.solver.gamma_wall = np.array(st["wall_slip"], dtype=np.float64)
         self.offsets = {s: float(v) for s, v in zip(SIDES, st["offsets"])}
         self.time = float(st["time"])
         self.step_count = int(st["step_count"])
         self._grid_state()
         self.particle_divergence = np.array(st["particle_divergence"], dtype=np.float64)
+        if "particle_stressed" in st:
+            self.particle_stressed = np.array(st["particle_stressed"], dtype=bool)

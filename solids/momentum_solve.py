@@ -104,7 +104,6 @@ class PlasticMomentumSolver:
         self.gamma = np.zeros((op.n_points, 4))
         self.lam_wall = np.zeros(0)
         self.gamma_wall = np.zeros(0)
-        self._wall_key = None
 
     def solve(self, mass, u_star, fixed, u_fixed, p_c_points, e0, dt, r, friction: WallFriction | None = None,
               velocity_scale=1.0, mass_floor=0.0):
@@ -132,11 +131,9 @@ class PlasticMomentumSolver:
         # wall friction
         nf = 0
         if friction is not None and len(friction.faces):
-            key = tuple(friction.faces)
-            if self._wall_key != key:
+            if len(self.lam_wall) != len(friction.faces):  # first step: no traction yet
                 self.lam_wall = np.zeros(len(friction.faces))
                 self.gamma_wall = np.zeros(len(friction.faces))
-                self._wall_key = key
             pos = np.full(op.n_faces, -1)
             pos[idx] = np.arange(len(idx))
             wf = pos[friction.faces]

@@ -51,3 +51,23 @@ def test_geostatic_profile_balances_p_c_with_the_at_rest_pressure():
         p_c, _ = critical_pressure_cells(np.array([nu]), scene.solids)
         assert p_c[0] == pytest.approx((above + 0.5 * w) * (1 + 2 * k0) / 3, rel=1e-9)
         above += w
+
+
+def test_restart_with_a_friction_wall_is_bit_for_bit():
+    """The state holds everything the step reads (stress, wall traction, penalty balance, ...)."""
+    from cases.settings import resolve
+    s = resolve(pep.SETTINGS, {"dx": 0.1, "wall_friction": 19.2})
+    _, a = pep.build(s)
+    for _ in range(3):
+        a.advance(a.stable_dt())
+    state = {k: np.array(v, copy=True) for k, v in a.get_state().items()}
+    for _ in range(3):
+        a.advance(a.stable_dt())
+    _, b = pep.build(s)
+    b.set_state(state)
+    for _ in range(3):
+        b.advance(b.stable_dt())
+    assert a.time == b.time
+    for k, v in a.get_state().items():
+        assert np.array_equal(v, b.get_state()[k]), k
+    assert abs(a.wall_force["left"][1]) > 0  # the friction wall does carry shear
