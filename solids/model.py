@@ -25,6 +25,7 @@ from twophase.errors import BlowUpError, InputError
 from twophase.model import Field
 
 from .critical_pressure import critical_pressure_cells
+from .free_surface import extend_velocity
 from .momentum_solve import PlasticMomentumSolver, WallFriction
 from .particles import Particles, seed_block
 from .strain_rate_operator import StrainRateOperator
@@ -36,36 +37,6 @@ FULL_CELL_FILL = 0.5  # a cell whose particles fill at least this share of it co
 FRINGE_MASS_FRACTION = 0.1  # faces lighter than this share of a face at nu_min are surface fringe
 STALL_FRACTION = 1e-6  # a compaction-limited substep this much shorter than asked for stops the run
 COMPACTION_FRACTION = 0.5  # largest share of the remaining log-gap ln(nu_max/nu_p) one step may close
-
-
-def extend_velocity(grid, u, known, wanted, sweeps=3):
-    """Fill the velocity of the fringe faces (carrying a little mass, not solved for) from their
-    known neighbours of the same component: the extrapolation of the interior velocity beyond a
-    free surface. Fringe faces with no known neighbour within ``sweeps`` faces keep u (free fall)."""
-    nx, ny = grid.nx, grid.ny
-    n_u = (nx + 1) * ny
-    out = u.copy()
-    for lo, shape in ((0, (nx + 1, ny)), (n_u, (nx, ny + 1))):
-        n = shape[0] * shape[1]
-        a = out[lo:lo + n].reshape(shape)
-        k = known[lo:lo + n].reshape(shape).copy()
-        want = wanted[lo:lo + n].reshape(shape) & ~k
-        for _ in range(sweeps):
-            if not want.any():
-                break
-            s = np.zeros(shape)
-            c = np.zeros(shape)
-            for sl_to, sl_from in (((slice(1, None), slice(None)), (slice(None, -1), slice(None))),
-                                   ((slice(None, -1), slice(None)), (slice(1, None), slice(None))),
-                                   ((slice(None), slice(1, None)), (slice(None), slice(None, -1))),
-                                   ((slice(None), slice(None, -1)), (slice(None), slice(1, None)))):
-                s[sl_to] += np.where(k[sl_from], a[sl_from], 0.0)
-                c[sl_to] += k[sl_from]
-            fill = want & (c > 0)
-            a[fill] = s[fill] / c[fill]
-            k |= fill
-            want &= ~fill
-    return out
 
 
 class SolidsModel:
