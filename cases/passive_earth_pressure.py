@@ -15,8 +15,16 @@ Coulomb's 5.87 (targets.md).
 The frame of the wall. The model is rate independent and Galilean invariant, so the run is done in
 the frame moving with the wall: the wall stands at x = 0 and is measured exactly there (no moving
 staircase boundary in front of the instrumented wall), the soil arrives at -V, and the far end of
-the container is a wall (piston) moving at -V. The floor is free-slip, so its motion in this frame
-does not matter. S = V t.
+the container is a wall (piston) moving at -V, and the floor moves at -V under the wall. S = V t.
+
+The floor. By default it is rough (no-slip: the soil sticks to it, and the floor shear is bounded by
+the soil's own strength), as the floor of a sand box is. It carries the difference between the
+force on the pushed wall and the force at the far end. On a smooth floor (``floor=smooth``) no such
+difference can exist, the two ends carry the same force, and the bed fails at the weaker end: the
+smooth far piston, at Rankine's Kp, whatever the wall friction at the measured wall (measured: with
+delta = 19.2 deg and a smooth floor the steady Kp is 2.95, the smooth-wall value, and the soil does
+not rise along the wall; with the rough floor it rises, the wall friction is mobilised and Kp,h
+reaches the log-spiral band).
 
 Recorded series: ``S_over_H``, ``Kp`` (from the reaction of the wall on the soil: the exact
 discrete momentum balance of the faces on the wall), ``Kp_overburden`` (F_h over the integral of
@@ -45,6 +53,9 @@ SETTINGS = (
     *STRESS_MODEL_SETTINGS,
     Setting("phi", 31.0, "deg", "angle of internal friction", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("wall_friction", 0.0, "deg", "friction angle delta between soil and the moving wall (0: smooth)", lo=0.0, hi=90.0, hi_open=True),
+    Setting("floor", "rough", "", "container floor: rough (no-slip; carries the force difference between the two "
+            "ends, as in the experiment) or smooth (free-slip; the bed then fails at the smooth far end)",
+            choices=("rough", "smooth")),
     Setting("dx", 0.04, "m", "grid spacing (report: 0.02)", lo=0.005, hi=0.1),
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step; report: 1e-4)", lo=0.0),
     Setting("cfl", 0.5, "", "CFL number of the adaptive step", lo=0.0, hi=1.0, lo_open=True),
@@ -84,6 +95,7 @@ def build(settings: dict):
                                 C=s["c_prime"] * s["density"] * G * L_REF)
     wall = Wall(kind="friction" if s["wall_friction"] > 0 else "free-slip", friction_deg=s["wall_friction"])
     far_end = Wall(kind="free-slip", velocity=((0.0, -V, 0.0),))
+    floor = (Wall("no-slip", velocity=((0.0, -V, 0.0),)) if s["floor"] == "rough" else Wall("free-slip"))
     end_time = s["end_displacement"] * H / V
     profile = s["initial_profile"]
     rows = (geostatic_rows(material, H, dx / s["particles_per_cell"], s["phi"]) if profile == "geostatic"
@@ -91,7 +103,7 @@ def build(settings: dict):
     blocks = tuple(Block(0.0, length, y0, y1, nu, (-V, 0.0)) for y0, y1, nu in rows)
     scene = Scene(name=NAME, phases=("solids",), domain=Domain(length, height, dx), gravity=(0.0, -G),
                   solids=material,
-                  boundaries=Boundaries(left=wall, right=far_end, bottom=Wall("free-slip"), top=Wall("free-slip")),
+                  boundaries=Boundaries(left=wall, right=far_end, bottom=floor, top=Wall("free-slip")),
                   blocks=blocks,
                   particles_per_cell=s["particles_per_cell"],
                   time=TimeControl(end_time=end_time, dt=s["dt"], cfl=s["cfl"], output_interval=end_time / s["outputs"]))

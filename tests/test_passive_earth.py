@@ -1,5 +1,7 @@
 """The passive-earth-pressure case on a coarse grid (dx = 0.1 m): properties the report states
 (Kp rises with c', section 3 / Fig. 4) and the conservation every solids run must keep."""
+import math
+
 import numpy as np
 import pytest
 
@@ -42,7 +44,6 @@ def test_geostatic_profile_balances_p_c_with_the_at_rest_pressure():
     """Each geostatic row's p_c(nu) (report eq. 5) equals sigma_v (1 + 2 K0)/3 at its centre."""
     from cases.settings import resolve
     from solids.critical_pressure import critical_pressure_cells
-    import math
     s = resolve(pep.SETTINGS, {"model": "critical-state", "initial_profile": "geostatic"})
     scene, _ = pep.build(s)
     rows = sorted(((b.y0, b.y1, b.nu) for b in scene.blocks), key=lambda r: -r[1])
@@ -75,12 +76,38 @@ def test_restart_with_a_friction_wall_is_bit_for_bit():
     assert abs(a.wall_force["left"][1]) > 0  # the friction wall does carry shear
 
 
-def test_critical_state_smooth_wall_approaches_rankine(tmp_path, runs):
+@pytest.fixture(scope="module")
+def cs_runs(tmp_path_factory):
+    """Critical-state runs at dx = 0.1 m: smooth and rough (delta = 19.2 deg) wall, on the rough
+    (default) and on a smooth floor."""
+    out = tmp_path_factory.mktemp("pep-cs")
+    cases = {("rough", 0.0): {}, ("rough", 19.2): {"wall_friction": 19.2},
+             ("smooth", 0.0): {"floor": "smooth"}, ("smooth", 19.2): {"floor": "smooth", "wall_friction": 19.2}}
+    return {key: run_case(pep, {"dx": 0.1, "model": "critical-state", "outputs": 20, **kw},
+                          out=out / f"{key[0]}{key[1]}", progress=False, plot=False)
+            for key, kw in cases.items()}
+
+
+def test_wall_friction_is_mobilised_when_the_floor_can_carry_the_difference(cs_runs):
+    """With wall friction delta = 19.2 deg the soil rises along the wall and the friction raises
+    Kp,h (log-spiral 5.12, Coulomb 5.87 against Rankine's 3.12: targets.md) — on the rough floor,
+    which carries the difference between the force on the wall and at the far end. On a smooth
+    floor both ends carry the same force, so the bed fails at the weaker, smooth far end and the
+    wall friction changes nothing (measured at dx = 0.1: 4.60 and 3.28 on the rough floor, mobilised
+    shear 0.22 of the normal force; 3.02 and 3.02 on the smooth one)."""
+    rough, rough_d = pep.steady_kp(cs_runs["rough", 0.0]), pep.steady_kp(cs_runs["rough", 19.2])
+    assert rough_d > 1.3 * rough
+    shear = abs(cs_runs["rough", 19.2].series["wall_shear_ratio"][-1])
+    assert 0.5 * math.tan(math.radians(19.2)) < shear <= math.tan(math.radians(19.2)) * (1 + 1e-6)
+    smooth, smooth_d = pep.steady_kp(cs_runs["smooth", 0.0]), pep.steady_kp(cs_runs["smooth", 19.2])
+    assert smooth_d == pytest.approx(smooth, rel=0.05)
+
+
+def test_critical_state_smooth_wall_approaches_rankine(cs_runs, runs):
     """Critical-state model, smooth wall (report Fig. 7: it "approaches the theoretical value"):
     the steady Kp (mean over S/H 0.05-0.1) within 10% of Rankine's (1 + sin phi)/(1 - sin phi) =
     3.124 at phi = 31 deg, and below the Srivastava–Sundaresan n = 5 value (even at c' = 0.4 < 0.5)."""
-    cs = run_case(pep, {"dx": 0.1, "model": "critical-state", "outputs": 20}, out=tmp_path / "cs",
-                  progress=False, plot=False)
+    cs = cs_runs["rough", 0.0]
     kp = pep.steady_kp(cs)
     assert kp == pytest.approx(pep.rankine_kp(31.0), rel=0.10)
     assert kp < pep.steady_kp(runs[0.4])
