@@ -34,6 +34,7 @@ from .outflow import Outflow
 from .particles import Particles, seed_block
 from .strain_rate_operator import StrainRateOperator
 from .transfers import fill_ghosts, grid_to_particles, particles_to_grid
+from .spacing import displace_particles, spacing_displacement
 from .walls import SIDES, clamp_particles, friction_faces, ghost_sign, prescribed_faces, wall_velocities
 from .yield_set import model_constants
 
@@ -53,8 +54,9 @@ class SolidsModel:
     """
 
     def __init__(self, scene, penalty=10.0, tol=1e-5, max_iterations=400, particles: Particles | None = None,
-                 feed=None, cap_at_cell_packing=False):
+                 feed=None, cap_at_cell_packing=False, spacing_tolerance=None):
         self.scene = scene
+        self.spacing_tolerance = spacing_tolerance  # None: off; else the overlap solids/spacing.py leaves alone
         self.cap_at_cell_packing = cap_at_cell_packing  # see solids/compaction.py
         self.feed = feed  # a solids.feed.Feed (or None): the only source of new particles
         self.grid = scene.grid()
@@ -264,6 +266,27 @@ class SolidsModel:
             self.particles = P = P.keep(stay)
             self.particle_divergence = self.particle_divergence[stay]
             self.particle_stressed = stressed[stay]
+        clamp_particles(P.x, P.y, g, self.offsets)
+        if self.spacing_tolerance is not None:
+            self._correct_spacing()
+
+    def _correct_spacing(self):
+        """Move the particles apart where their bulk volumes overlap (solids/spacing.py)."""
+        g, P = self.grid, self.particles
+        if not P.count:
+            return
+        rho = self.material.density
+        *_, vc = particles_to_grid(P.x, P.y, P.u, P.v, P.cu, P.cv, P.mass, P.volume(rho),
+                                   g.dx, g.nx, g.ny, -1.0, -1.0, self.outflow.fold_masks)
+        xc = (np.arange(g.nx) + 0.5) * g.dx
+        yc = (np.arange(g.ny) + 0.5) * g.dx
+        o = self.offsets
+        blocked = ((xc < o["left"]) | (xc > g.length_x - o["right"]))[:, None] | \
+                  ((yc < o["bottom"]) | (yc > g.length_y - o["top"]))[None, :]
+        d = spacing_displacement(vc / g.cell_volume, g.dx, self.spacing_tolerance, blocked)
+        if d is None:
+            return
+        displace_particles(P, d[0], d[1], g.dx)
         clamp_particles(P.x, P.y, g, self.offsets)
 
     def _add_particles(self, new):

@@ -132,12 +132,14 @@ def test_pour_run_file_keeps_mass_inside_equal_to_fed_mass(pour30):
     assert {p.name for p in pour30.figures} == {"surface.png", "slope.png", "rest.png"}
 
 
-# Known failure since main's f39c78d (stressed particles read only stressed cells): the poured
-# heap packs to a mass per area of 0.86-1.07 (> nu_max = 0.64; its particles' bulk volume is 2.1-2.6
-# times the area under h(x), against 1.01-1.07 before) and still moves at 1-4e-2 m/s 1 s after the
-# feed stops (this run: 29.4 deg, 4.2e-2 m/s); before that commit it was at rest (3e-4 m/s) at
-# 31.3 deg. Strict: it must be taken off when the pour comes to rest again.
-POUR_XFAIL = pytest.mark.xfail(strict=True, reason="pour over-packs and keeps moving since main f39c78d (measured)")
+# Known failure: the poured heap is not at rest 1 s after the feed stops. Before the spacing
+# correction (solids/spacing.py) it over-packed (cell mass fractions 1.35-1.55 > nu_max, since
+# main's f39c78d) and moved at 1-4e-2 m/s. With it the packing is right (mass fraction <= 0.55) and
+# the phi = 30 pour of tests/validation/heap_sweep.py at dx 0.025 comes to rest 0.78 s after the
+# feed stops, but this coarser run still creeps at its toe: loose particles (nu < nu_min, 9-16 %
+# of them) slide on the floor, where a stress-free cell feels no friction. Strict: take it off
+# when the pour comes to rest.
+POUR_XFAIL = pytest.mark.xfail(strict=True, reason="pour toe creeps: loose particles feel no floor friction (measured)")
 
 
 @POUR_XFAIL
