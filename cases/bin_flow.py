@@ -121,20 +121,40 @@ def extra_series(model) -> dict:
             "corner_mean_speed_ratio": vmean / v_ap if v_ap > 0 else 0.0}
 
 
-def steady_rate(result, lo=0.2, hi=0.6):
+def steady_rate(result, lo=0.2, hi=0.6, window=0.1):
     """Mean discharge rate (kg/s per m) while the discharged share of the initial mass is between lo
-    and hi, from the discharged-mass series (a straight-line fit), and the largest relative departure
-    of the per-output rates in that window from the mean. (nan, nan) if the run did not get there."""
+    and hi, and how steady it is. (nan, nan) if the run did not get there.
+
+    The mean is the discharged mass lo..hi over the time it took (times where the discharged-mass
+    series crosses each share, linear in between). Steadiness is the largest relative departure
+    from that mean of the rates over consecutive windows of ``window`` of the initial mass
+    (20-30 %, 30-40 %, ... for the defaults): the rate at the scale of the discharge, not of the
+    output spacing, where the removal of whole particles at the slot (each ~1/4 of a cell's mass)
+    makes a rate over a few steps noisy. spread_per_output gives that short-interval figure."""
     s = result.series
     t, M = s["time"], s["discharged_mass"]
     M0 = s["solids_mass"][0]
-    m = (M >= lo * M0) & (M <= hi * M0)
-    if m.sum() < 3:
+    if M[-1] < hi * M0:
         return math.nan, math.nan
-    mean = float(np.polyfit(t[m], M[m], 1)[0])
-    idx = np.flatnonzero(m)
-    rates = np.diff(M[idx[0]:idx[-1] + 1]) / np.diff(t[idx[0]:idx[-1] + 1])
-    return mean, float(np.abs(rates / mean - 1.0).max())
+    shares = np.arange(lo, hi + 0.5 * window, window)
+    times = np.interp(shares * M0, M, t)  # M is non-decreasing
+    mean = (hi - lo) * M0 / (times[-1] - times[0])
+    rates = window * M0 / np.diff(times)
+    return float(mean), float(np.abs(rates / mean - 1.0).max())
+
+
+def spread_per_output(result, lo=0.2, hi=0.6):
+    """Largest relative departure of the per-output rates between lo and hi discharged from the
+    mean of steady_rate (the short-interval noise; depends on the output spacing)."""
+    s = result.series
+    t, M = s["time"], s["discharged_mass"]
+    M0 = s["solids_mass"][0]
+    mean, _ = steady_rate(result, lo, hi)
+    m = np.flatnonzero((M >= lo * M0) & (M <= hi * M0))
+    if len(m) < 3 or not np.isfinite(mean):
+        return math.nan
+    rates = np.diff(M[m[0]:m[-1] + 1]) / np.diff(t[m[0]:m[-1] + 1])
+    return float(np.abs(rates / mean - 1.0).max())
 
 
 def plot(result, out_dir) -> list[Path]:

@@ -105,10 +105,12 @@ def test_mass_inside_plus_discharged_is_the_initial_mass(flowing):
 
 
 def test_discharge_rate_is_steady_and_of_beverloo_size(flowing):
-    """Between 20 % and 60 % discharged the rate stays within 25 % of its mean (loose: 3 cells of
-    fill above the slot at the end), and W / (rho_b g^1/2 D^3/2) is of order one (2-D Beverloo)."""
-    mean, dev = bf.steady_rate(flowing)
-    assert dev < 0.25
+    """Between 20 % and 50 % discharged (what this short run reaches) the rate over each tenth of
+    the mass stays within 15 % of the mean (the issue's 10 % is for a bin 5 apertures wide; this
+    one is 3, with 3 cells of fill above the slot at the end), and W / (rho_b g^1/2 D^3/2) is of
+    order one (2-D Beverloo)."""
+    mean, dev = bf.steady_rate(flowing, hi=0.5)
+    assert dev < 0.15
     st = flowing.settings
     rho_b = st["density"] * st["nu0"]
     c_b = mean / (rho_b * math.sqrt(9.81) * st["aperture"] ** 1.5)
