@@ -34,7 +34,7 @@ from .outflow import Outflow
 from .particles import Particles, seed_block
 from .strain_rate_operator import StrainRateOperator
 from .transfers import fill_ghosts, grid_to_particles, particles_to_grid
-from .spacing import displace_particles, spacing_displacement
+from .spacing import compact_loose, displace_particles, spacing_displacement
 from .walls import SIDES, clamp_particles, friction_faces, ghost_sign, prescribed_faces, wall_velocities
 from .yield_set import model_constants
 
@@ -276,14 +276,21 @@ class SolidsModel:
         if not P.count:
             return
         rho = self.material.density
-        *_, vc = particles_to_grid(P.x, P.y, P.u, P.v, P.cu, P.cv, P.mass, P.volume(rho),
-                                   g.dx, g.nx, g.ny, -1.0, -1.0, self.outflow.fold_masks)
+
+        def fill():
+            *_, vc = particles_to_grid(P.x, P.y, P.u, P.v, P.cu, P.cv, P.mass, P.volume(rho),
+                                       g.dx, g.nx, g.ny, -1.0, -1.0, self.outflow.fold_masks)
+            return vc / g.cell_volume
+
+        F = fill()
+        if compact_loose(P, F, g.dx, self.material.nu_min, self.spacing_tolerance):
+            F = fill()  # loose particles took what they could of the overlap by packing
         xc = (np.arange(g.nx) + 0.5) * g.dx
         yc = (np.arange(g.ny) + 0.5) * g.dx
         o = self.offsets
         blocked = ((xc < o["left"]) | (xc > g.length_x - o["right"]))[:, None] | \
                   ((yc < o["bottom"]) | (yc > g.length_y - o["top"]))[None, :]
-        d = spacing_displacement(vc / g.cell_volume, g.dx, self.spacing_tolerance, blocked)
+        d = spacing_displacement(F, g.dx, self.spacing_tolerance, blocked)
         if d is None:
             return
         displace_particles(P, d[0], d[1], g.dx)

@@ -25,6 +25,14 @@ velocities are untouched: it is a kinematic correction of where the bulk volumes
 size as the overlap (zero where the particles tile the space). The same idea, a Poisson problem
 that restores the particle density, is used in particle-based liquid solvers (for example
 Kugelstadt et al. 2019, "Implicit density projection for volume conserving liquids", IEEE TVCG).
+
+Loose particles first. A particle looser than nu_min (a grain of a falling stream, dilated in free
+fall) carries no stress, and p_c(nu) = 0 up to nu_min (report eq. 5): packing it to nu_min costs
+nothing. Where such particles sit in an over-filled cell their overlap is taken by compacting
+them, nu_p <- min(nu_min, nu_p F_p) (F_p the fill at the particle), before any particle is moved:
+dispersed grains that run into each other form a contact network; they are not pushed apart.
+(Moving them instead lifted the loose stream landing on a heap into a layer that ran off
+frictionless.) Mass is untouched; nu_p never passes nu_min this way.
 """
 from __future__ import annotations
 
@@ -32,7 +40,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .transfers import fill_ghosts, grid_to_particles
+from .transfers import cells_to_particles, fill_ghosts, grid_to_particles
 
 F_FREE = 0.5  # cells below this fill are the free surface (phi = 0)
 
@@ -102,6 +110,17 @@ def spacing_displacement(fill, dx, tolerance=0.0, blocked=None):
     return du, dv
 
 
+def compact_loose(P, fill, dx, nu_min, tolerance=0.0):
+    """Pack the particles looser than nu_min that sit in over-filled cells to at most nu_min, by the
+    local fill: nu_p <- min(nu_min, nu_p F_p) (module docstring). In place; returns how many."""
+    sym = ((1.0, 0.0), (1.0, 0.0))
+    f_p = np.empty(P.count)
+    cells_to_particles(P.x, P.y, fill_ghosts(fill, True, True, sym, sym), dx, f_p)
+    loose = (P.nu < nu_min) & (f_p > 1.0 + max(tolerance, ROUND_OFF))
+    P.nu[loose] = np.minimum(nu_min, P.nu[loose] * f_p[loose])
+    return int(loose.sum())
+
+
 def displace_particles(P, du, dv, dx):
     """Add the interpolated face displacement to the particle positions, in place."""
     zero = ((-1.0, 0.0), (-1.0, 0.0))  # d . n = 0 at the walls (antisymmetric normal ghosts)
@@ -118,4 +137,4 @@ def displace_particles(P, du, dv, dx):
     return dxp, dyp
 
 
-__all__ = ["spacing_displacement", "displace_particles", "excess_fill", "F_FREE"]
+__all__ = ["spacing_displacement", "displace_particles", "compact_loose", "excess_fill", "F_FREE"]

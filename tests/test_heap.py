@@ -134,12 +134,13 @@ def test_pour_run_file_keeps_mass_inside_equal_to_fed_mass(pour30):
 
 # Known failure: the poured heap is not at rest 1 s after the feed stops. Before the spacing
 # correction (solids/spacing.py) it over-packed (cell mass fractions 1.35-1.55 > nu_max, since
-# main's f39c78d) and moved at 1-4e-2 m/s. With it the packing is right (mass fraction <= 0.55) and
-# the phi = 30 pour of tests/validation/heap_sweep.py at dx 0.025 comes to rest 0.78 s after the
-# feed stops, but this coarser run still creeps at its toe: loose particles (nu < nu_min, 9-16 %
-# of them) slide on the floor, where a stress-free cell feels no friction. Strict: take it off
+# main's f39c78d) and moved at 1-4e-2 m/s. With it the packing is right (mass fraction <= 0.49) and
+# the slope near phi, and the phi = 30 pour of tests/validation/heap_sweep.py at dx 0.025 comes to
+# rest 0.71 s after the feed stops; but this run (other output times, so other steps) still creeps
+# at 1e-2 m/s at its toe and lower flank: stress-free particles at the edge, which feel no friction
+# on the floor or on the heap below them, drag the edge of the stressed flank. Strict: take it off
 # when the pour comes to rest.
-POUR_XFAIL = pytest.mark.xfail(strict=True, reason="pour toe creeps: loose particles feel no floor friction (measured)")
+POUR_XFAIL = pytest.mark.xfail(strict=True, reason="pour toe creeps: stress-free edge particles feel no friction (measured)")
 
 
 @POUR_XFAIL
