@@ -54,7 +54,7 @@ class SolidsModel:
     """
 
     def __init__(self, scene, penalty=10.0, tol=1e-5, max_iterations=400, particles: Particles | None = None,
-                 feed=None, cap_at_cell_packing=False, spacing_tolerance=None):
+                 feed=None, cap_at_cell_packing=False, spacing_tolerance=None, anderson=0):
         self.scene = scene
         self.spacing_tolerance = spacing_tolerance  # None: off; else the overlap solids/spacing.py leaves alone
         self.cap_at_cell_packing = cap_at_cell_packing  # see solids/compaction.py
@@ -84,7 +84,7 @@ class SolidsModel:
         self.op = StrainRateOperator(g.nx, g.ny, g.dx, self.signs["left"], self.signs["right"],
                                      self.signs["bottom"], self.signs["top"])
         self.solver = PlasticMomentumSolver(self.op, model_constants(self.material), tol=tol,
-                                            max_iterations=max_iterations)
+                                            max_iterations=max_iterations, anderson=anderson)
         self.offsets = {s: 0.0 for s in SIDES}
         self.last = {}
         self.wall_force = {s: (0.0, 0.0) for s in SIDES}
