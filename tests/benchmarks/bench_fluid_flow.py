@@ -14,6 +14,7 @@ import math
 import sys
 import time
 
+import twophase  # noqa: F401  (first, before numpy: its one-thread OpenBLAS default)
 import numpy as np
 
 import cases.lid_driven_cavity as cavity

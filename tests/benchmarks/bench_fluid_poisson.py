@@ -9,6 +9,7 @@ CG iterations. Times are the best of three (the machine is shared).
 import sys
 import time
 
+import twophase  # noqa: F401  (first, before numpy: its one-thread OpenBLAS default)
 import numpy as np
 
 from fluid import PressureSolver

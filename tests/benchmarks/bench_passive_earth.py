@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import time
 
+import twophase  # noqa: F401  (first, before numpy: its one-thread OpenBLAS default)
 import numpy as np
 
 from cases import passive_earth_pressure as pep

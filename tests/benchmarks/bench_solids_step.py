@@ -14,6 +14,7 @@ import sys
 import time
 from collections import defaultdict
 
+import twophase  # noqa: F401  (first, before numpy: its one-thread OpenBLAS default)
 import numpy as np
 
 import twophase as tp

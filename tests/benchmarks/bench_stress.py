@@ -22,6 +22,7 @@ if __name__ == "__main__" and "--child" not in sys.argv:
     # a fresh, empty numba cache, so that the first call below measures a real compile
     os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="bench-numba-")
 
+import twophase  # noqa: F401  (first, before numpy: its one-thread OpenBLAS default)
 import numpy as np  # noqa: E402
 
 SQRT2 = np.sqrt(2.0)

@@ -17,6 +17,7 @@ import math
 import time
 from pathlib import Path
 
+import twophase  # noqa: F401  (first, before numpy: its one-thread OpenBLAS default)
 import numpy as np
 
 from cases import bin_flow as bf

@@ -19,6 +19,7 @@ import math
 import time
 from pathlib import Path
 
+import twophase  # noqa: F401  (first, before numpy: its one-thread OpenBLAS default)
 import matplotlib
 
 matplotlib.use("Agg")

@@ -15,6 +15,7 @@ import math
 import time
 from pathlib import Path
 
+import twophase  # noqa: F401  (first, before numpy: its one-thread OpenBLAS default)
 from cases import passive_earth_pressure as pep
 from cases.passive_earth_figures import compare_kp
 from cases.runner import run_case
