@@ -60,9 +60,9 @@ SETTINGS = (
     Setting("dx", 0.04, "m", "grid spacing (report: 0.02)", lo=0.005, hi=0.1),
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step; report: 1e-4)", lo=0.0),
     Setting("cfl", 0.5, "", "CFL number of the adaptive step", lo=0.0, hi=1.0, lo_open=True),
-    Setting("wall_speed", 0.05, "m/s", "speed of the wall into the soil (experiment 2.7e-4). Quasi-static at <= 0.0125: "
-            "0.0125 and 0.003125 agree within 1.7% over the whole Kp(S/H) curve; 0.05 is 8% off at the early "
-            "peak (S/H 0.02) and within 4% from S/H 0.05 (measured, dx 0.04)", lo=0.0, lo_open=True),
+    Setting("wall_speed", 0.05, "m/s", "speed of the wall into the soil (experiment 2.7e-4). Quasi-static here: "
+            "over the whole Kp(S/H) curve 0.05 and 0.0125 agree within 2.4%, 0.0125 and 0.003125 within 0.4% "
+            "(measured, dx 0.04)", lo=0.0, lo_open=True),
     Setting("end_displacement", 0.1, "", "run until S/H reaches this", lo=0.0, hi=0.5, lo_open=True),
     Setting("depth", 0.5, "m", "soil depth H", lo=0.05, hi=5.0),
     Setting("length", 2.0, "m", "container length", lo=0.1, hi=20.0),
