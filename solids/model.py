@@ -211,7 +211,7 @@ class SolidsModel:
         mass = np.concatenate([self.mass_u.ravel(), self.mass_v.ravel()])
         u_star = np.concatenate([us.ravel(), vs.ravel()])
         e0 = op.wall_term(vel["left"][1], vel["right"][1], vel["bottom"][1], vel["top"][1])
-        fr = self.outflow.filter_friction(friction_faces(g, self.scene.boundaries, vel))
+        fr = self.outflow.filter_friction(friction_faces(g, self.scene.boundaries, vel, self.offsets))
         friction = WallFriction(*fr) if len(fr[0]) else None
         # stage 4: the rigid-plastic momentum solve
         nu_c = self.nu.ravel()

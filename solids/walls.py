@@ -99,9 +99,21 @@ def clamp_particles(x, y, grid, offsets, eps_rel=1e-9):
     np.clip(y, lo_y, hi_y, out=y)
 
 
-def friction_faces(grid, boundaries, velocities):
-    """Arrays describing the tangential faces next to friction walls (see WallFriction)."""
+def first_free_cell(side, offset, grid):
+    """Index of the first cell column (left/right) or row (bottom/top) in front of a wall that has
+    moved ``offset`` (m) inwards: the cells whose centre lies behind it are prescribed
+    (prescribed_faces), so the wall's contact is with the next one."""
+    n = grid.nx if side in ("left", "right") else grid.ny
+    k = max(int(math.ceil(offset / grid.dx - 0.5 - 1e-12)), 0) if offset > 0 else 0
+    k = min(k, n - 1)
+    return k if side in ("left", "bottom") else n - 1 - k
+
+
+def friction_faces(grid, boundaries, velocities, offsets=None):
+    """Arrays describing the tangential faces next to friction walls (see WallFriction); a wall
+    that has moved (offsets, m) acts on the first cells in front of it."""
     nx, ny, dx = grid.nx, grid.ny, grid.dx
+    offsets = offsets or {}
     n_u = (nx + 1) * ny
     faces, length, U, point, comp, tand = [], [], [], [], [], []
     for side in SIDES:
@@ -111,7 +123,7 @@ def friction_faces(grid, boundaries, velocities):
         t = math.tan(math.radians(wall.friction_deg))
         Ut = velocities[side][1]
         if side in ("left", "right"):
-            i = 0 if side == "left" else nx - 1
+            i = first_free_cell(side, offsets.get(side, 0.0), grid)
             for j in range(1, ny):  # v faces v[i, j]; j = 0, ny are wall-normal faces
                 faces.append(n_u + i * (ny + 1) + j)
                 point.append(i * ny + min(j, ny - 1))
@@ -120,7 +132,7 @@ def friction_faces(grid, boundaries, velocities):
                 U.append(Ut)
                 tand.append(t)
         else:
-            j = 0 if side == "bottom" else ny - 1
+            j = first_free_cell(side, offsets.get(side, 0.0), grid)
             for i in range(1, nx):
                 faces.append(i * ny + j)
                 point.append(min(i, nx - 1) * ny + j)

@@ -52,3 +52,33 @@ def test_block_sticks_below_the_friction_angle():
     base = (P.x > 0.28) & (P.x < 0.36) & (P.y < 0.04)
     assert base.sum() >= 4
     assert np.abs(P.u[base]).max() < 1e-3
+
+
+def test_a_moved_friction_wall_acts_on_the_cells_in_front_of_it():
+    """A friction wall that has moved inwards (a piston) rubs on the first cells in front of it:
+    its friction faces are not among the faces prescribed behind it (were they, its friction would
+    be silently lost once it had moved half a cell). Faces behind the other, perpendicular moved
+    wall are prescribed by that wall, and are left out of the check."""
+    import twophase as tp
+    from solids.walls import friction_faces, prescribed_faces, wall_velocities
+
+    scene = tp.Scene(name="piston", solids=tp.GranularMaterial(), domain=tp.Domain(1.0, 0.5, 0.1),
+                     boundaries=tp.Boundaries(left=tp.Wall("friction", friction_deg=20.0),
+                                              bottom=tp.Wall("friction", friction_deg=20.0)),
+                     blocks=(tp.Block(0, 1, 0, 0.3, 0.55),))
+    g = scene.grid()
+    vel = wall_velocities(scene.boundaries, 0.0)
+    for d_left, d_bottom in ((0.0, 0.0), (0.26, 0.0), (0.26, 0.17)):
+        offsets = {"left": d_left, "right": 0.0, "bottom": d_bottom, "top": 0.0}
+        fix_u, _, fix_v, _ = prescribed_faces(g, scene.boundaries, offsets, vel)
+        fixed = np.concatenate([fix_u.ravel(), fix_v.ravel()])
+        faces = friction_faces(g, scene.boundaries, vel, offsets)[0]
+        n_u = (g.nx + 1) * g.ny
+        left = faces[faces >= n_u]  # the left wall's v faces
+        bottom = faces[faces < n_u]  # the floor's u faces (those under the piston are prescribed by it)
+        above = left[((left - n_u) % (g.ny + 1)) * g.dx > d_bottom + g.dx]  # not under the moved floor
+        assert len(above) and not fixed[above].any()
+        assert sorted({(f - n_u) // (g.ny + 1) for f in left}) == [int(np.ceil(d_left / g.dx - 0.5))]
+        assert sorted({f % g.ny for f in bottom}) == [int(np.ceil(d_bottom / g.dx - 0.5))]
+        in_front = bottom[(bottom // g.ny) * g.dx > d_left + g.dx]
+        assert len(in_front) and not fixed[in_front].any()
