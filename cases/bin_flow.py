@@ -39,12 +39,11 @@ from pathlib import Path
 
 import numpy as np
 
-from cases.settings import STRESS_MODEL_SETTINGS, Setting
+from cases.settings import STRESS_MODEL_SETTINGS, Setting, spacing_setting, spacing_tolerance
 from solids.model import SolidsModel
 from twophase.errors import InputError
 from twophase.scene import Block, Boundaries, Domain, GranularMaterial, Scene, TimeControl, Wall
 
-SPACING_TOLERANCE = 0.02  # overlap (bulk-volume fill above 1) left alone by the spacing correction
 NAME = "bin-flow"
 SUMMARY = "discharge of a 0.5 m bin through a 0.1 m floor aperture: nu, velocity, aperture speed (report section 4, Figs. 8-10)"
 G = 9.81
@@ -65,8 +64,8 @@ SETTINGS = (
     Setting("density", 3000.0, "kg/m^3", "density rho_s of the solid material", lo=0.0, lo_open=True),
     Setting("nu_min", 0.4, "", "solids fraction below which the material carries no stress", lo=0.0, hi=1.0, hi_open=True),
     Setting("nu_max", 0.64, "", "maximum packing", lo=0.0, hi=1.0, lo_open=True, hi_open=True),
-    Setting("spacing", True, "", "move particles apart where their bulk volumes overlap (solids/spacing.py; "
-            "without it cells reached mass fractions 0.82 (n = 5) and 1.70 (critical state) > nu_max, measured)"),
+    spacing_setting("without it cells reached mass fractions 0.82 (n = 5) and 1.70 (critical state) > nu_max, "
+                    "measured"),
     Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
     Setting("outputs", 35, "", "number of outputs over the run", lo=1, hi=10000),
     Setting("penalty", 10.0, "", "ALG2 penalty r in units of rho_s nu_max dx^2/dt", lo=0.0, lo_open=True),
@@ -97,7 +96,7 @@ def build(settings: dict):
                   particles_per_cell=s["particles_per_cell"],
                   time=TimeControl(end_time=end, dt=s["dt"], cfl=s["cfl"], output_interval=end / s["outputs"]))
     model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"],
-                        spacing_tolerance=SPACING_TOLERANCE if s["spacing"] else None)
+                        spacing_tolerance=spacing_tolerance(s))
     model.case_corner = 0.125 * (width - D)
     return scene, model
 

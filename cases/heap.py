@@ -37,13 +37,12 @@ from pathlib import Path
 import numpy as np
 
 from cases.heap_surface import slope_angle, surface_profile
-from cases.settings import STRESS_MODEL_SETTINGS, Setting
+from cases.settings import STRESS_MODEL_SETTINGS, Setting, spacing_setting, spacing_tolerance
 from solids.feed import Feed
 from solids.model import SolidsModel
 from twophase.errors import InputError
 from twophase.scene import Block, Boundaries, Domain, GranularMaterial, Scene, TimeControl, Wall
 
-SPACING_TOLERANCE = 0.02  # overlap (fill above 1) left alone by the spacing correction
 NAME = "heap"
 SUMMARY = "a heap poured through a narrow feed onto a rough floor, or a column collapse: slope angle against phi"
 G = 9.81
@@ -74,8 +73,7 @@ SETTINGS = (
     Setting("density", 3000.0, "kg/m^3", "density rho_s of the solid material", lo=0.0, lo_open=True),
     Setting("nu_min", 0.4, "", "solids fraction below which the material carries no stress", lo=0.0, hi=1.0, hi_open=True),
     Setting("nu_max", 0.64, "", "maximum packing", lo=0.0, hi=1.0, lo_open=True, hi_open=True),
-    Setting("spacing", True, "", "move particles apart where their bulk volumes overlap (solids/spacing.py; "
-            "without it the pour packs cells to mass fractions 1.35-1.55, above nu_max, measured)"),
+    spacing_setting("without it the pour packs cells to mass fractions 1.35-1.55, above nu_max, measured"),
     Setting("cap_at_cell_packing", True, "", "no particle packs past its cell's nu (solids/compaction.py; "
             "without it the pour stalls where the stream lands)"),
     Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
@@ -125,7 +123,7 @@ def build(settings: dict):
         feed = Feed(s["feed_rate"], 0.5 * length, s["feed_width"], s["feed_height"], s["feed_speed"], s["feed_time"],
                     s["density"], dx / s["particles_per_cell"], G, s["nu_max"])
     model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], feed=feed, cap_at_cell_packing=s["cap_at_cell_packing"],
-                        spacing_tolerance=SPACING_TOLERANCE if s["spacing"] else None)
+                        spacing_tolerance=spacing_tolerance(s))
     model.case_settings = dict(s)
     return scene, model
 

@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cases.settings import STRESS_MODEL_SETTINGS, Setting
+from cases.settings import STRESS_MODEL_SETTINGS, Setting, spacing_setting, spacing_tolerance
 from solids.model import SolidsModel
 from twophase.scene import Block, Boundaries, Domain, GranularMaterial, Scene, TimeControl, Wall
 
@@ -48,7 +48,6 @@ NAME = "passive-earth-pressure"
 SUMMARY = "wall pushed into a 0.5 m sand bed: Kp against S/H (report section 3, Figs. 4-7)"
 G = 9.81
 L_REF = 1.0  # m, the length scale of C = c' rho_s g L (report)
-SPACING_TOLERANCE = 0.02  # overlap (bulk-volume fill above 1) left alone by the spacing correction
 
 SETTINGS = (
     *STRESS_MODEL_SETTINGS,
@@ -73,9 +72,8 @@ SETTINGS = (
     Setting("initial_profile", "uniform", "", "initial nu: uniform nu0 (the report) or geostatic (p_c(nu) = the "
             "at-rest pressure, K0 = 1 - sin phi: a looser bed, at rest from the start)",
             choices=("uniform", "geostatic")),
-    Setting("spacing", True, "", "move particles apart where their bulk volumes overlap (solids/spacing.py; "
-            "without it particles crowd into the cell at the foot of the wall: mass fraction 0.651 > nu_max "
-            "at dx 0.02, dt 1e-4, measured)"),
+    spacing_setting("without it particles crowd into the cell at the foot of the wall: mass fraction 0.651 > nu_max "
+                    "at dx 0.02, dt 1e-4, measured"),
     Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
     Setting("outputs", 20, "", "number of outputs over the run", lo=1, hi=10000),
     Setting("penalty", 10.0, "", "ALG2 penalty r in units of rho_s nu_max dx^2/dt", lo=0.0, lo_open=True),
@@ -112,7 +110,7 @@ def build(settings: dict):
                   particles_per_cell=s["particles_per_cell"],
                   time=TimeControl(end_time=end_time, dt=s["dt"], cfl=s["cfl"], output_interval=end_time / s["outputs"]))
     model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"],
-                        spacing_tolerance=SPACING_TOLERANCE if s["spacing"] else None)
+                        spacing_tolerance=spacing_tolerance(s))
     model.case_depth = H
     model.case_speed = V
     model.case_gamma = effective_unit_weight(rows, s["density"], H)

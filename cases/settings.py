@@ -77,3 +77,17 @@ STRESS_MODEL_SETTINGS = (
     Setting("n_rule", "fixed", "", "one n, or MFIX's switch (sqrt(3)/(2 sin phi) dilating, 1.03 compacting)", choices=("fixed", "mfix")),
     Setting("c_prime", 0.5, "", "stiffness c' in C = c' rho_s g L, L = 1 m", lo=0.0, lo_open=True),
 )
+
+#: Overlap (bulk-volume fill above 1) the particle spacing correction leaves alone, every solids case.
+SPACING_TOLERANCE = 0.02
+
+
+def spacing_setting(measured: str) -> Setting:
+    """The ``spacing`` switch of a solids case; ``measured`` says what the case does without it."""
+    return Setting("spacing", True, "", "move particles apart where their bulk volumes overlap "
+                   f"(solids/spacing.py; {measured})")
+
+
+def spacing_tolerance(settings: dict):
+    """SolidsModel's spacing_tolerance for resolved case settings: None when ``spacing`` is off."""
+    return SPACING_TOLERANCE if settings["spacing"] else None
