@@ -35,7 +35,8 @@ from .particles import Particles, seed_block
 from .strain_rate_operator import StrainRateOperator
 from .transfers import fill_ghosts, grid_to_particles, particles_to_grid
 from .spacing import compact_loose, displace_particles, spacing_displacement
-from .walls import SIDES, clamp_particles, friction_faces, ghost_sign, prescribed_faces, wall_velocities
+from .walls import (SIDES, clamp_particles, friction_faces, ghost_sign, hold_unstressed_at_no_slip, prescribed_faces,
+                    wall_velocities)
 from .yield_set import model_constants
 
 FULL_CELL_FILL = 0.5  # a cell whose particles fill at least this share of it counts as full
@@ -51,11 +52,15 @@ class SolidsModel:
     tol, max_iterations: ALG2 stopping rule (momentum_solve.PlasticMomentumSolver).
     feed: a solids.feed.Feed, the source of new particles (None: none);
     cap_at_cell_packing: a particle compacts no further than its cell's nu does (solids/compaction.py).
+    hold_at_no_slip: stress-free material touching a no-slip wall moves with the wall
+    (walls.hold_unstressed_at_no_slip); off (default), only the ghost strain rate of stressed points
+    acts. On in the heap case, where it stops the toe of a pour creeping over the floor.
     """
 
     def __init__(self, scene, penalty=10.0, tol=1e-5, max_iterations=400, particles: Particles | None = None,
-                 feed=None, cap_at_cell_packing=False, spacing_tolerance=None, anderson=0):
+                 feed=None, cap_at_cell_packing=False, spacing_tolerance=None, anderson=0, hold_at_no_slip=False):
         self.scene = scene
+        self.hold_at_no_slip = hold_at_no_slip  # stress-free material moves with a no-slip wall it touches
         self.spacing_tolerance = spacing_tolerance  # None: off; else the overlap solids/spacing.py leaves alone
         self.cap_at_cell_packing = cap_at_cell_packing  # see solids/compaction.py
         self.feed = feed  # a solids.feed.Feed (or None): the only source of new particles
@@ -226,6 +231,9 @@ class SolidsModel:
         floor = FRINGE_MASS_FRACTION * mat.density * mat.nu_min * g.cell_volume
         u, stats, solved = self.solver.solve(mass, u_star, fixed, u_fixed, p_c, e0, dt, r, friction,
                                              velocity_scale=vscale, mass_floor=floor, kappa_points=kappa)
+        if self.hold_at_no_slip:  # stress-free material touching a no-slip wall moves with it (solids/walls.py)
+            hold_unstressed_at_no_slip(g, u[:op.n_u].reshape(g.nx + 1, g.ny), u[op.n_u:].reshape(g.nx, g.ny + 1),
+                                       self.solver.active[:op.n_cells].reshape(g.nx, g.ny), self.signs, vel)
         u = extend_velocity(g, u, solved, ~fixed)  # fringe faces and a few layers of air, from the material
         react = self.solver.reaction(mass, u, u_star, dt)
         self._record_forces(react)

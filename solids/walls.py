@@ -142,3 +142,36 @@ def friction_faces(grid, boundaries, velocities, offsets=None):
                 tand.append(t)
     return (np.array(faces, dtype=np.int64), np.array(length), np.array(U), np.array(point, dtype=np.int64),
             np.array(comp, dtype=np.int64), np.array(tand))
+
+
+def hold_unstressed_at_no_slip(grid, u, v, cell_active, signs, velocities):
+    """Stress-free material touching a no-slip wall moves with the wall (in place, faces u, v).
+
+    For stressed material the no-slip condition enters the momentum solve through the ghost strain
+    rate at the wall, and the material may still slip plastically in the first half cell. Material
+    that carries no stress (nu <= nu_min: grains without a contact network) has no stress to resist
+    that slip, so the ghost alone leaves it gliding along a rough wall: the creep of a heap's toe over
+    its floor. Here the tangential faces of the first row (column) next to a no-slip wall, where
+    neither adjacent cell carries stress, take the wall's tangential velocity: the grains stick to the
+    wall they touch, as the grid nodes on a no-slip wall do in MPM (Sulsky et al. 1994).
+
+    u: (nx+1, ny), v: (nx, ny+1) face velocities (m/s); cell_active: (nx, ny) bool, the cells that
+    carry stress; signs: ghost signs per side (-1: no-slip); velocities: from wall_velocities.
+    Returns the number of faces held.
+    """
+    nx, ny = grid.nx, grid.ny
+    held = 0
+    for side, (j_row, axis) in {"bottom": (0, "u"), "top": (ny - 1, "u"), "left": (0, "v"), "right": (nx - 1, "v")}.items():
+        if signs[side] != -1.0:
+            continue
+        Ut = velocities[side][1]
+        if axis == "u":  # faces u[i, j_row], i = 1..nx-1, between cells (i-1, j_row) and (i, j_row)
+            col = cell_active[:, j_row]
+            m = ~(col[:-1] | col[1:])
+            u[1:-1, j_row][m] = Ut
+        else:
+            row = cell_active[j_row, :]
+            m = ~(row[:-1] | row[1:])
+            v[j_row, 1:-1][m] = Ut
+        held += int(m.sum())
+    return held
