@@ -53,6 +53,8 @@ SETTINGS = (
     *STRESS_MODEL_SETTINGS,
     Setting("phi", 30.0, "deg", "angle of internal friction", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("floor", "no-slip", "", "the floor: no-slip, or Coulomb friction of angle floor_friction", choices=("no-slip", "friction")),
+    Setting("hold_at_floor", True, "", "stress-free grains touching the no-slip floor stick to it (solids/walls.py "
+            "hold_unstressed_at_no_slip; measured: without it the toe of a phi = 20 pour creeps at 1e-2 m/s)"),
     Setting("floor_friction", 30.0, "deg", "floor friction angle (floor = friction)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("dx", 0.025, "m", "grid spacing", lo=0.005, hi=0.1),
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),
@@ -123,7 +125,7 @@ def build(settings: dict):
         feed = Feed(s["feed_rate"], 0.5 * length, s["feed_width"], s["feed_height"], s["feed_speed"], s["feed_time"],
                     s["density"], dx / s["particles_per_cell"], G, s["nu_max"])
     model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], feed=feed, cap_at_cell_packing=s["cap_at_cell_packing"],
-                        spacing_tolerance=spacing_tolerance(s))
+                        spacing_tolerance=spacing_tolerance(s), hold_at_no_slip=s["hold_at_floor"])
     model.case_settings = dict(s)
     return scene, model
 
