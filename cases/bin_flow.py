@@ -94,7 +94,8 @@ def build(settings: dict):
                   solids=material, boundaries=walls,
                   blocks=(Block(0.0, width, 0.0, s["fill_height"], s["nu0"]),),
                   particles_per_cell=s["particles_per_cell"],
-                  time=TimeControl(end_time=end, dt=s["dt"], cfl=s["cfl"], output_interval=end / s["outputs"]))
+                  time=TimeControl(end_time=end, dt=s["dt"], cfl=s["cfl"], output_interval=end / s["outputs"],
+                                   checkpoint_interval=end / s["outputs"]))  # long runs can be continued
     model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"],
                         spacing_tolerance=spacing_tolerance(s))
     model.case_corner = 0.125 * (width - D)
