@@ -15,6 +15,7 @@ Exit status: 0 success; 2 bad input (one line on stderr naming the problem, no t
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from twophase.errors import BlowUpError, InputError
@@ -202,6 +203,10 @@ def main(argv=None) -> int:
         print("twophase: interrupted; the run file holds every completed output (continue it with "
               "twophase run CASE --restart FILE)", file=sys.stderr)
         return EXIT_INTERRUPT
+    except BrokenPipeError:  # the reader of our output went away (twophase run CASE --help | head)
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # so that the interpreter's final flush does not fail too
+        return 0
 
 
 if __name__ == "__main__":

@@ -151,3 +151,14 @@ def test_generic_plot_for_a_run_without_a_case(heat_registered, capsys):
     assert cli.main(["plot", str(r.path)]) == 0
     pngs = sorted(p.name for p in (heat_registered / "plain").glob("*.png"))
     assert "plain-series.png" in pngs and "plain-temperature.png" in pngs and "plain-gradient_x.png" in pngs
+
+
+def test_help_piped_into_a_reader_that_stops_early_is_not_an_error(tmp_path):
+    """twophase run CASE --help | head: the reader closes the pipe after one line."""
+    proc = subprocess.Popen(CLI + ["run", "heap", "--help"], env=cli_env(), cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc.stdout.readline()
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=60) == 0
+    assert "Traceback" not in err and "BrokenPipe" not in err
