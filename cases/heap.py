@@ -12,7 +12,13 @@ width, or the back wall of a channel, as in the 2-D experiments of Lube et al. 2
 run lasts settle_time.
 
 The floor is rough, no-slip or Coulomb friction of angle floor_friction: on a frictionless floor
-no heap can stand (its base slides out). The side walls and the top are free-slip.
+no heap can stand (its base slides out). With hold_at_floor (default) stress-free grains touching
+the no-slip floor stick to it (solids/walls.py); without it the thin, stress-free toe of a pour
+glides outwards. The side walls and the top are free-slip.
+
+The slope depends on the stress scale: below p_c the n = 5 envelope is stronger than Mohr-Coulomb,
+so a heap that is small against C/(rho_s g) stands steeper than phi
+(tests/validation/heap_stress_scale.py).
 
 What a heap should do (targets.md, "Heaps"): a cohesionless Mohr-Coulomb slope is stable up to
 beta = phi (factor of safety tan phi / tan beta), so a heap formed slowly stands at its friction

@@ -157,7 +157,7 @@ def hold_unstressed_at_no_slip(grid, u, v, cell_active, signs, velocities):
 
     u: (nx+1, ny), v: (nx, ny+1) face velocities (m/s); cell_active: (nx, ny) bool, the cells that
     carry stress; signs: ghost signs per side (-1: no-slip); velocities: from wall_velocities.
-    Returns the number of faces held.
+    Returns the number of faces set (empty ones included: the caller extends air faces afterwards).
     """
     nx, ny = grid.nx, grid.ny
     held = 0
