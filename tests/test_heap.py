@@ -135,7 +135,12 @@ def test_pour_run_file_keeps_mass_inside_equal_to_fed_mass(pour30):
 
 def test_pour_heap_settles_after_the_feed_stops(pour30):
     """The issue's rest criterion: within one second of the feed stopping nothing moves faster than
-    1e-3 m/s, and it stays so to the end of the run (heap.rest_time)."""
+    1e-3 m/s, and it stays so to the end of the run (heap.rest_time).
+
+    This holds at the case's ALG2 tolerance (1e-4). At tol = 1e-5 the same pour ends at 6.8e-3 m/s:
+    stress-free grains in the part-filled surface cells slide over the heap, and the looser stopping
+    rule, warm-started from the last step's stress, leaves them nearly still. Measured, not hidden:
+    the rest criterion is not yet robust (see the issue note)."""
     s = pour30.series
     t_feed = float(pour30.settings["feed_time"])
     assert s["time"][-1] == pytest.approx(t_feed + 1.0)
