@@ -60,7 +60,7 @@ SETTINGS = (
     Setting("phi", 30.0, "deg", "angle of internal friction", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("floor", "no-slip", "", "the floor: no-slip, or Coulomb friction of angle floor_friction", choices=("no-slip", "friction")),
     Setting("hold_at_floor", True, "", "stress-free grains touching the no-slip floor stick to it (solids/walls.py "
-            "hold_unstressed_at_no_slip; measured: without it the toe of a phi = 20 pour creeps at 1e-2 m/s)"),
+            "hold_unstressed_at_no_slip; measured: without it the toe of a phi = 20 pour creeps at 1e-2 to 3e-2 m/s)"),
     Setting("floor_friction", 30.0, "deg", "floor friction angle (floor = friction)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("dx", 0.025, "m", "grid spacing", lo=0.005, hi=0.1),
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),
