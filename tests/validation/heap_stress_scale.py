@@ -13,6 +13,10 @@ the Srivastava-Sundaresan envelope allows q/p = sqrt(2) sin(phi) (n - (n - 1)(p/
 up to n times the Mohr-Coulomb ratio (equations.md section 3). A heap whose overburden is small
 against C sits at p << p_c and is stronger than Mohr-Coulomb; one with Pi ~ 1 sits near the
 critical state, where the model is Mohr-Coulomb. Draws slope_vs_stress_scale.png.
+
+Measured (phi = 30, dx 0.0125): 27.4 / 28.2 / 32.8 / 38.3 / 45.0 deg for Pi = 0.8 / 2.4 / 7.1 / 21 / 69.
+The trend with Pi is the finding; single slopes are not grid-converged (at c' = 0.15 and phi = 20 /
+30 / 40: 20.3 / 29.2 / 39.2 deg at dx 0.0125, 26.3 / 38.2 / 33.6 deg at dx 0.00625).
 """
 from __future__ import annotations
 
