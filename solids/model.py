@@ -232,7 +232,7 @@ class SolidsModel:
         u, stats, solved = self.solver.solve(mass, u_star, fixed, u_fixed, p_c, e0, dt, r, friction,
                                              velocity_scale=vscale, mass_floor=floor, kappa_points=kappa)
         if self.hold_at_no_slip:  # stress-free material touching a no-slip wall moves with it (solids/walls.py)
-            hold_unstressed_at_no_slip(g, u[:op.n_u].reshape(g.nx + 1, g.ny), u[op.n_u:].reshape(g.nx, g.ny + 1),
+            hold_unstressed_at_no_slip(u[:op.n_u].reshape(g.nx + 1, g.ny), u[op.n_u:].reshape(g.nx, g.ny + 1),
                                        self.solver.active[:op.n_cells].reshape(g.nx, g.ny), self.signs, vel)
         u = extend_velocity(g, u, solved, ~fixed)  # fringe faces and a few layers of air, from the material
         react = self.solver.reaction(mass, u, u_star, dt)

@@ -144,7 +144,11 @@ def friction_faces(grid, boundaries, velocities, offsets=None):
             np.array(comp, dtype=np.int64), np.array(tand))
 
 
-def hold_unstressed_at_no_slip(grid, u, v, cell_active, signs, velocities):
+# the tangential faces of the first row (column) of cells at each wall: component, row (column) index
+_FIRST_TANGENTIAL = {"bottom": ("u", 0), "top": ("u", -1), "left": ("v", 0), "right": ("v", -1)}
+
+
+def hold_unstressed_at_no_slip(u, v, cell_active, signs, velocities):
     """Stress-free material touching a no-slip wall moves with the wall (in place, faces u, v).
 
     For stressed material the no-slip condition enters the momentum solve through the ghost strain
@@ -157,21 +161,13 @@ def hold_unstressed_at_no_slip(grid, u, v, cell_active, signs, velocities):
 
     u: (nx+1, ny), v: (nx, ny+1) face velocities (m/s); cell_active: (nx, ny) bool, the cells that
     carry stress; signs: ghost signs per side (-1: no-slip); velocities: from wall_velocities.
-    Returns the number of faces set (empty ones included: the caller extends air faces afterwards).
+    Empty faces are set too: the caller extends air faces from the material afterwards.
     """
-    nx, ny = grid.nx, grid.ny
-    held = 0
-    for side, (j_row, axis) in {"bottom": (0, "u"), "top": (ny - 1, "u"), "left": (0, "v"), "right": (nx - 1, "v")}.items():
+    for side, (component, k) in _FIRST_TANGENTIAL.items():
         if signs[side] != -1.0:
             continue
-        Ut = velocities[side][1]
-        if axis == "u":  # faces u[i, j_row], i = 1..nx-1, between cells (i-1, j_row) and (i, j_row)
-            col = cell_active[:, j_row]
-            m = ~(col[:-1] | col[1:])
-            u[1:-1, j_row][m] = Ut
+        if component == "u":  # u[i, k], i = 1..nx-1, lies between cells (i-1, k) and (i, k)
+            active, faces = cell_active[:, k], u[1:-1, k]
         else:
-            row = cell_active[j_row, :]
-            m = ~(row[:-1] | row[1:])
-            v[j_row, 1:-1][m] = Ut
-        held += int(m.sum())
-    return held
+            active, faces = cell_active[k, :], v[k, 1:-1]
+        faces[~(active[:-1] | active[1:])] = velocities[side][1]
