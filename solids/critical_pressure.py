@@ -87,6 +87,19 @@ def _critical_pressure_array(nu, nu_min, nu_max, C, p_c, slope):
         flat_s[k] = critical_pressure_derivative(flat_nu[k], nu_min, nu_max, C)
 
 
+def critical_packing(p, material):
+    """The packing nu_c (dimensionless) whose critical pressure is p (Pa): eq. 5 inverted,
+
+        p = C (nu_c - nu_min)/(nu_max - nu_c)   =>   nu_c = (C nu_min + p nu_max)/(C + p),
+
+    nu_min for p <= 0. A material sheared at pressure p dilates (p < p_c) or compacts (p > p_c)
+    towards nu_c(p), where the flow rule of eq. 6 has no volume change: the critical state
+    (Srivastava & Sundaresan 2003). ``p`` is an array of pressures (compression positive)."""
+    C = float(material.C)
+    p = np.maximum(np.asarray(p, dtype=np.float64), 0.0)
+    return (C * material.nu_min + p * material.nu_max) / (C + p)
+
+
 def critical_pressure_cells(nu, material):
     """p_c (Pa) and dp_c/dnu (Pa) of eq. 5 for every entry of the array ``nu``.
 

@@ -27,7 +27,7 @@ from twophase.model import Field
 
 from .compaction import cell_packing, compact_loosest_first
 from .continuity import compacted_fraction, particle_divergence
-from .critical_pressure import critical_pressure_cells
+from .critical_pressure import critical_packing, critical_pressure_cells
 from .free_surface import extend_velocity
 from .momentum_solve import PlasticMomentumSolver, WallFriction
 from .outflow import Outflow
@@ -55,11 +55,15 @@ class SolidsModel:
     hold_at_no_slip: stress-free material touching a no-slip wall moves with the wall
     (walls.hold_unstressed_at_no_slip); off (default), only the ghost strain rate of stressed points
     acts. On in the heap case, where it stops the toe of a pour creeping over the floor.
+    dilate_to_critical_state: a stressed particle dilates at most to the critical packing nu_c(p)
+    of its cell's pressure (solids/continuity.py); off (default), at most to nu_min.
     """
 
     def __init__(self, scene, penalty=10.0, tol=1e-5, max_iterations=400, particles: Particles | None = None,
-                 feed=None, cap_at_cell_packing=False, spacing_tolerance=None, anderson=0, hold_at_no_slip=False):
+                 feed=None, cap_at_cell_packing=False, spacing_tolerance=None, anderson=0, hold_at_no_slip=False,
+                 dilate_to_critical_state=False):
         self.scene = scene
+        self.dilate_to_critical_state = dilate_to_critical_state  # dilation ends at nu_c(p), not nu_min
         self.hold_at_no_slip = hold_at_no_slip  # stress-free material moves with a no-slip wall it touches
         self.spacing_tolerance = spacing_tolerance  # None: off; else the overlap solids/spacing.py leaves alone
         self.cap_at_cell_packing = cap_at_cell_packing  # see solids/compaction.py
@@ -256,7 +260,11 @@ class SolidsModel:
         self.particle_stressed = stressed
         cell_active = self.solver.active[:op.n_cells].reshape(g.nx, g.ny)
         self.particle_divergence = particle_divergence(P, ug, vg, cell_active, stressed, g.dx)
-        nu_new = compacted_fraction(P.nu, self.particle_divergence, stressed, dt, mat.nu_min, mat.nu_max)
+        nu_floor = None
+        if self.dilate_to_critical_state:  # a dilating particle stops at the critical packing of its cell's p
+            lam = self.solver.lam[:op.n_cells]
+            nu_floor = critical_packing(-(lam[:, 0] + lam[:, 1] + lam[:, 2])[ic * g.ny + jc] / 3.0, mat)
+        nu_new = compacted_fraction(P.nu, self.particle_divergence, stressed, dt, mat.nu_min, mat.nu_max, nu_floor)
         # a stressed cell's compaction is taken by its loosest particles first (solids/compaction.py)
         comp = stressed & (self.particle_divergence < 0)
         if comp.any():
