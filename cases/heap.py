@@ -16,6 +16,12 @@ no heap can stand (its base slides out). With hold_at_floor (default) stress-fre
 the no-slip floor stick to it (solids/walls.py); without it the thin, stress-free toe of a pour
 glides outwards. The side walls and the top are free-slip.
 
+With dilate_to_critical_state (default) sheared material stops dilating at the critical packing
+nu_c(p) of its pressure (solids/continuity.py): an avalanche keeps the stress and the Mohr-Coulomb
+friction of the critical state, where one long step could dilate it to nu_min, stress-free (measured over
+six pours per phi at dx 0.025, tests/validation/heap_ensemble.py: mean slopes 18.4 / 31.7 / 38.9 deg
+for phi = 20 / 30 / 40 with it, 16.3 / 29.5 / 36.6 without).
+
 The slope depends on the stress scale: below p_c the n = 5 envelope is stronger than Mohr-Coulomb,
 so a heap that is small against C/(rho_s g) stands steeper than phi
 (tests/validation/heap_stress_scale.py).
@@ -61,6 +67,8 @@ SETTINGS = (
     Setting("floor", "no-slip", "", "the floor: no-slip, or Coulomb friction of angle floor_friction", choices=("no-slip", "friction")),
     Setting("hold_at_floor", True, "", "stress-free grains touching the no-slip floor stick to it (solids/walls.py "
             "hold_unstressed_at_no_slip; measured: without it the toe of a phi = 20 pour creeps at 1e-2 to 3e-2 m/s)"),
+    Setting("dilate_to_critical_state", True, "", "a dilating particle stops at the critical packing nu_c(p) of its "
+            "cell's pressure, not at nu_min (solids/continuity.py; off: avalanches run out stress-free)"),
     Setting("floor_friction", 30.0, "deg", "floor friction angle (floor = friction)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("dx", 0.025, "m", "grid spacing", lo=0.005, hi=0.1),
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),
@@ -131,7 +139,8 @@ def build(settings: dict):
         feed = Feed(s["feed_rate"], 0.5 * length, s["feed_width"], s["feed_height"], s["feed_speed"], s["feed_time"],
                     s["density"], dx / s["particles_per_cell"], G, s["nu_max"])
     model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], feed=feed, cap_at_cell_packing=s["cap_at_cell_packing"],
-                        spacing_tolerance=spacing_tolerance(s), hold_at_no_slip=s["hold_at_floor"])
+                        spacing_tolerance=spacing_tolerance(s), hold_at_no_slip=s["hold_at_floor"],
+                        dilate_to_critical_state=s["dilate_to_critical_state"])
     model.case_settings = dict(s)
     return scene, model
 

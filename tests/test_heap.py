@@ -137,10 +137,9 @@ def test_pour_heap_settles_after_the_feed_stops(pour30):
     """The issue's rest criterion: within one second of the feed stopping nothing moves faster than
     1e-3 m/s, and it stays so to the end of the run (heap.rest_time).
 
-    This holds at the case's ALG2 tolerance (1e-4). At tol = 1e-5 the same pour ends at 6.8e-3 m/s:
-    stress-free grains in the part-filled surface cells slide over the heap, and the looser stopping
-    rule, warm-started from the last step's stress, leaves them nearly still. Measured, not hidden:
-    the rest criterion is not yet robust (see the issue note)."""
+    This holds at the case's ALG2 tolerance (1e-4) and at 1e-5 (then 7.5e-6 m/s at the end, at rest
+    0.80 s after the feed stops). Before the dilation floor (dilate_to_critical_state) the pour at
+    tol 1e-5 ended at 6.8e-3 m/s: the rest at 1e-4 was then partly a property of the stopping rule."""
     s = pour30.series
     t_feed = float(pour30.settings["feed_time"])
     assert s["time"][-1] == pytest.approx(t_feed + 1.0)
@@ -154,11 +153,11 @@ def test_toe_of_a_phi_20_pour_stops_only_when_the_floor_holds_loose_grains(tmp_p
     floor holding stress-free grains (hold_at_floor, solids/walls.py) this pour is at rest
     (< 1e-3 m/s) within a second of the feed stopping; without it the toe keeps creeping outwards.
 
-    Measured at dx 0.025 over 11 / 20 / 25 / 30 / 40 outputs (the output times move the CFL steps):
-    held, 2.0e-3 / 5.8e-3 / 9e-6 / 6e-6 / 3.5e-3 m/s one second after the feed stopped; not held,
-    3.1e-3 / 2.3e-2 / 1.1e-2 / 2.5e-2 / 2.8e-2 m/s. The rule cuts the creep but does not always
-    stop it: dense particles in the flank's part-filled surface cells are stress-free too
-    (solids/model.py FULL_CELL_FILL) and slide over the stressed heap below them."""
+    Measured at dx 0.025 over 11 / 20 / 25 / 30 / 35 / 40 outputs (the output times move the CFL
+    steps): held, 1.1e-2 / 7.9e-4 / 1.2e-3 / 6.6e-7 / 1.5e-3 / 4.4e-4 m/s one second after the feed
+    stopped; not held, 2.3e-2 / 6.3e-2 / 1.7e-2 / 7.9e-2 / 4.3e-2 / 2.9e-2 m/s. The rule cuts the
+    creep but does not always stop it: dense particles in the flank's part-filled surface cells are
+    stress-free too (solids/model.py FULL_CELL_FILL) and slide over the stressed heap below them."""
     v_end = {}
     for hold in (True, False):
         res = run_case(heap, {"dx": COARSE_DX, "phi": 20, "outputs": 30, "hold_at_floor": hold},

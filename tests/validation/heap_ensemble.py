@@ -1,0 +1,108 @@
+"""Heap slope over an ensemble of pours — a validation run, not a test.
+
+    python tests/validation/heap_ensemble.py [--dx 0.025] [--phis 20,30,40]
+                                             [--outputs 11,20,25,30,35,40] [--out runs/heap-ensemble]
+                                             [--set key=value ...]
+
+A poured heap grows by avalanches, and where the last one stops is sensitive to the step sequence:
+at dx 0.025 changing only the number of outputs (which moves the adaptive CFL steps) moves the final
+slope by several degrees. A single run therefore says little; this script pours the same heap once
+per output count and reports, for each phi, every run (final slope, final max speed, time to rest
+after the feed stops) and the ensemble: mean and standard deviation of the slope, how many runs are
+within phi +- 3 deg, and how many are at rest (max speed < 1e-3 m/s to the end, reached within 1 s
+of the feed stopping). Target (targets.md, "Heaps"; the issue): slope = phi +- 3 deg, at rest within
+1 s. Draws slope_ensemble.png (every run, the mean +- one standard deviation, the band) and writes
+ensemble.json.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+from pathlib import Path
+
+import twophase  # noqa: F401  (first, before numpy: its one-thread OpenBLAS default)
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from cases import heap  # noqa: E402
+from cases.runner import run_case  # noqa: E402
+
+BAND = 3.0  # deg
+REST_SPEED, REST_WITHIN = 1e-3, 1.0  # m/s, s after the feed stops
+
+
+def one_pour(phi, outputs, dx, extra, out):
+    t0 = time.perf_counter()
+    res = run_case(heap, {"mode": "pour", "phi": phi, "dx": dx, "outputs": outputs, **extra}, out=out,
+                   progress=False, plot=False)
+    ser = res.series
+    t_rest = heap.rest_time(res, REST_SPEED)
+    after = t_rest - float(res.settings["feed_time"]) if math.isfinite(t_rest) else math.nan
+    return {"phi": phi, "outputs": outputs, "slope": float(ser["slope_angle"][-1]),
+            "max_speed": float(ser["max_speed"][-1]), "rest_after_stop": after,
+            "at_rest": bool(after <= REST_WITHIN), "wall_s": time.perf_counter() - t0}
+
+
+def summary(rows, phi):
+    r = [x for x in rows if x["phi"] == phi]
+    s = np.array([x["slope"] for x in r])
+    return {"phi": phi, "runs": len(r), "mean": float(s.mean()), "sd": float(s.std()),
+            "in_band": int(np.sum(np.abs(s - phi) <= BAND)), "at_rest": int(sum(x["at_rest"] for x in r)),
+            "both": int(sum(abs(x["slope"] - phi) <= BAND and x["at_rest"] for x in r))}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--dx", type=float, default=0.025)
+    ap.add_argument("--phis", default="20,30,40")
+    ap.add_argument("--outputs", default="11,20,25,30,35,40", help="one pour per output count")
+    ap.add_argument("--out", default="runs/heap-ensemble")
+    ap.add_argument("--set", action="append", default=[], help="extra setting key=value for every run")
+    a = ap.parse_args()
+    out = Path(a.out)
+    extra = dict(kv.split("=", 1) for kv in a.set)
+    phis = [float(p) for p in a.phis.split(",")]
+    rows = []
+    print(f"{'phi':>4s} {'outputs':>7s} {'slope':>6s} {'vmax':>9s} {'rest':>5s} {'wall s':>6s}", flush=True)
+    for phi in phis:
+        for k in (int(v) for v in a.outputs.split(",")):
+            r = one_pour(phi, k, a.dx, extra, out / f"phi{phi:g}-outputs{k}")
+            rows.append(r)
+            rest = "-" if not math.isfinite(r["rest_after_stop"]) else f"{r['rest_after_stop']:.2f}"
+            print(f"{phi:4.0f} {k:7d} {r['slope']:6.1f} {r['max_speed']:9.2e} {rest:>5s} {r['wall_s']:6.0f}", flush=True)
+    sums = [summary(rows, phi) for phi in phis]
+    print(f"\nensemble (dx = {a.dx} m{', ' + ', '.join(a.set) if a.set else ''}): slope within +-{BAND:g} deg of phi, "
+          f"at rest (< {REST_SPEED:g} m/s) within {REST_WITHIN:g} s of the feed stopping")
+    for s in sums:
+        print(f"phi {s['phi']:4.0f}: mean {s['mean']:5.1f} sd {s['sd']:4.1f} deg; in band {s['in_band']}/{s['runs']}, "
+              f"at rest {s['at_rest']}/{s['runs']}, both {s['both']}/{s['runs']}")
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "ensemble.json").write_text(json.dumps({"settings": {"dx": a.dx, **extra}, "runs": rows, "summary": sums},
+                                                  indent=1))
+    fig, ax = plt.subplots(figsize=(5, 4))
+    p = np.array([10.0, 50.0])
+    ax.fill_between(p, p - BAND, p + BAND, color="0.85", label=f"φ ± {BAND:g}°")
+    ax.plot(p, p, "k--", lw=0.8)
+    for r in rows:
+        ax.plot(r["phi"] + 0.6, r["slope"], "o", ms=4, color="C0", mfc="C0" if r["at_rest"] else "none")
+    ax.errorbar([s["phi"] - 0.6 for s in sums], [s["mean"] for s in sums], yerr=[s["sd"] for s in sums], fmt="s",
+                color="C3", capsize=3, label="mean ± sd")
+    ax.plot([], [], "o", color="C0", label="run (open: not at rest)")
+    ax.set_xlabel("φ (°)")
+    ax.set_ylabel("final slope angle (°)")
+    ax.set_xlim(15, 45)
+    ax.set_ylim(0, 60)
+    ax.legend(fontsize=8)
+    ax.set_title(f"heap pour ensemble, dx = {a.dx} m", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "slope_ensemble.png", dpi=120)
+    print("wrote", out / "slope_ensemble.png", "and", out / "ensemble.json")
+
+
+if __name__ == "__main__":
+    main()
