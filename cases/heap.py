@@ -22,6 +22,12 @@ friction of the critical state, where one long step could dilate it to nu_min, s
 six pours per phi at dx 0.025, tests/validation/heap_ensemble.py: mean slopes 18.4 / 31.7 / 38.9 deg
 for phi = 20 / 30 / 40 with it, 16.3 / 29.5 / 36.6 without).
 
+Landed material carries no stress until it has packed past nu_min; it packs at most to
+deposit_packing (default the mid packing 0.52), which therefore sets the strength p_c of a fresh
+heap. Measured over the same six pours: mean slopes 11.4 / 14.6 / 14.9 deg at 0.42, 18.2 / 26.5 /
+33.3 at 0.46, 18.8 / 29.3 / 39.1 at 0.50, 18.4 / 31.7 / 38.9 at 0.52 and 17.6 / 31.8 / 40.3 at 0.56:
+from 0.50 up the slope no longer depends on it.
+
 The slope depends on the stress scale: below p_c the n = 5 envelope is stronger than Mohr-Coulomb,
 so a heap that is small against C/(rho_s g) stands steeper than phi
 (tests/validation/heap_stress_scale.py).
@@ -69,6 +75,8 @@ SETTINGS = (
             "hold_unstressed_at_no_slip; measured: without it the toe of a phi = 20 pour creeps at 1e-2 to 3e-2 m/s)"),
     Setting("dilate_to_critical_state", True, "", "a dilating particle stops at the critical packing nu_c(p) of its "
             "cell's pressure, not at nu_min (solids/continuity.py; off: avalanches run out stress-free)"),
+    Setting("deposit_packing", 0.0, "", "packing at which landed stress-free material starts to carry stress "
+            "(solids/continuity.py; 0: the mid packing (nu_min + nu_max)/2)", lo=0.0, hi=1.0, hi_open=True),
     Setting("floor_friction", 30.0, "deg", "floor friction angle (floor = friction)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("dx", 0.025, "m", "grid spacing", lo=0.005, hi=0.1),
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),
@@ -140,7 +148,8 @@ def build(settings: dict):
                     s["density"], dx / s["particles_per_cell"], G, s["nu_max"])
     model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], feed=feed, cap_at_cell_packing=s["cap_at_cell_packing"],
                         spacing_tolerance=spacing_tolerance(s), hold_at_no_slip=s["hold_at_floor"],
-                        dilate_to_critical_state=s["dilate_to_critical_state"])
+                        dilate_to_critical_state=s["dilate_to_critical_state"],
+                        deposit_packing=s["deposit_packing"] or None)
     model.case_settings = dict(s)
     return scene, model
 

@@ -57,12 +57,18 @@ class SolidsModel:
     acts. On in the heap case, where it stops the toe of a pour creeping over the floor.
     dilate_to_critical_state: a stressed particle dilates at most to the critical packing nu_c(p)
     of its cell's pressure (solids/continuity.py); off (default), at most to nu_min.
+    deposit_packing: the packing to which stress-free material compacts at most (solids/continuity.py;
+    None: the mid packing (nu_min + nu_max)/2), strictly between nu_min and nu_max.
     """
 
     def __init__(self, scene, penalty=10.0, tol=1e-5, max_iterations=400, particles: Particles | None = None,
                  feed=None, cap_at_cell_packing=False, spacing_tolerance=None, anderson=0, hold_at_no_slip=False,
-                 dilate_to_critical_state=False):
+                 dilate_to_critical_state=False, deposit_packing=None):
         self.scene = scene
+        if deposit_packing is not None and not scene.solids.nu_min < deposit_packing < scene.solids.nu_max:
+            raise InputError(f"deposit_packing = {deposit_packing} must lie between nu_min = {scene.solids.nu_min} "
+                             f"and nu_max = {scene.solids.nu_max} (exclusive)")
+        self.deposit_packing = deposit_packing  # None: (nu_min + nu_max)/2
         self.dilate_to_critical_state = dilate_to_critical_state  # dilation ends at nu_c(p), not nu_min
         self.hold_at_no_slip = hold_at_no_slip  # stress-free material moves with a no-slip wall it touches
         self.spacing_tolerance = spacing_tolerance  # None: off; else the overlap solids/spacing.py leaves alone
@@ -264,7 +270,8 @@ class SolidsModel:
         if self.dilate_to_critical_state:  # a dilating particle stops at the critical packing of its cell's p
             lam = self.solver.lam[:op.n_cells]
             nu_floor = critical_packing(-(lam[:, 0] + lam[:, 1] + lam[:, 2])[ic * g.ny + jc] / 3.0, mat)
-        nu_new = compacted_fraction(P.nu, self.particle_divergence, stressed, dt, mat.nu_min, mat.nu_max, nu_floor)
+        nu_new = compacted_fraction(P.nu, self.particle_divergence, stressed, dt, mat.nu_min, mat.nu_max, nu_floor,
+                                    self.deposit_packing)
         # a stressed cell's compaction is taken by its loosest particles first (solids/compaction.py)
         comp = stressed & (self.particle_divergence < 0)
         if comp.any():

@@ -113,6 +113,8 @@ def test_heap_settings_refuse_bad_input():
         heap.build(resolve(heap.SETTINGS, {"mode": "collapse", "column_width": 2.0}))
     with pytest.raises(InputError, match="phi"):
         resolve(heap.SETTINGS, {"phi": 95})
+    with pytest.raises(InputError, match="deposit_packing"):
+        heap.build(resolve(heap.SETTINGS, {"deposit_packing": 0.3}))  # below nu_min = 0.4
 
 
 # --- the pour: what a heap does (targets.md) -------------------------------------------------------

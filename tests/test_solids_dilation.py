@@ -50,6 +50,15 @@ def test_dilation_stops_at_the_floor_and_nothing_else_changes():
     assert compacted_fraction(nu, div, stressed, dt, 0.4, 0.64)[0] == pytest.approx(0.4)
 
 
+def test_stress_free_material_packs_at_most_to_the_deposit_packing():
+    nu = np.array([0.30, 0.47, 0.55])
+    div = np.full(3, -100.0)  # 1/s: a strong convergence, as where a stream lands
+    free = np.zeros(3, bool)
+    new = compacted_fraction(nu, div, free, 0.01, 0.4, 0.64, deposit_packing=0.46)
+    assert new == pytest.approx([0.46, 0.47, 0.55])  # packs up to it; a denser particle keeps its nu
+    assert compacted_fraction(nu, div, free, 0.01, 0.4, 0.64)[0] == pytest.approx(0.52)  # default: the mid packing
+
+
 @pytest.fixture(scope="module")
 def sheared_layer():
     beta, dx = math.radians(60.0), 0.025
