@@ -45,7 +45,7 @@ def one_pour(phi, outputs, dx, extra, out):
     after = t_rest - float(res.settings["feed_time"]) if math.isfinite(t_rest) else math.nan
     return {"phi": phi, "outputs": outputs, "slope": float(ser["slope_angle"][-1]),
             "max_speed": float(ser["max_speed"][-1]), "rest_after_stop": after,
-            "at_rest": bool(after <= REST_WITHIN), "wall_s": time.perf_counter() - t0}
+            "at_rest": bool(after <= REST_WITHIN + 1e-9), "wall_s": time.perf_counter() - t0}
 
 
 def summary(rows, phi):
