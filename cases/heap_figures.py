@@ -26,6 +26,18 @@ from twophase.output import complete_checkpoints, read_checkpoint  # noqa: E402
 REST_SPEED = 1e-3  # m/s
 
 
+def slope_against_phi_axes(ax, band=3.0):
+    """Axes for final slope angles against phi (deg): the band phi +- band (the issue's target) and
+    the line slope = phi, for the validation scripts to plot their runs on."""
+    p = np.array([10.0, 50.0])
+    ax.fill_between(p, p - band, p + band, color="0.85", label=f"φ ± {band:g}°")
+    ax.plot(p, p, "k--", lw=0.8)
+    ax.set_xlabel("φ (°)")
+    ax.set_ylabel("final slope angle (°)")
+    ax.set_xlim(15, 45)
+    ax.set_ylim(0, 60)
+
+
 def _snapshots(result):
     """[(time, state)] of every complete checkpoint of the run."""
     import h5py

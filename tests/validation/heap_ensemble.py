@@ -30,6 +30,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from cases import heap  # noqa: E402
+from cases.heap_figures import slope_against_phi_axes  # noqa: E402
 from cases.runner import run_case  # noqa: E402
 
 BAND = 3.0  # deg
@@ -85,18 +86,12 @@ def main():
     (out / "ensemble.json").write_text(json.dumps({"settings": {"dx": a.dx, **extra}, "runs": rows, "summary": sums},
                                                   indent=1))
     fig, ax = plt.subplots(figsize=(5, 4))
-    p = np.array([10.0, 50.0])
-    ax.fill_between(p, p - BAND, p + BAND, color="0.85", label=f"φ ± {BAND:g}°")
-    ax.plot(p, p, "k--", lw=0.8)
+    slope_against_phi_axes(ax, BAND)
     for r in rows:
         ax.plot(r["phi"] + 0.6, r["slope"], "o", ms=4, color="C0", mfc="C0" if r["at_rest"] else "none")
     ax.errorbar([s["phi"] - 0.6 for s in sums], [s["mean"] for s in sums], yerr=[s["sd"] for s in sums], fmt="s",
                 color="C3", capsize=3, label="mean ± sd")
     ax.plot([], [], "o", color="C0", label="run (open: not at rest)")
-    ax.set_xlabel("φ (°)")
-    ax.set_ylabel("final slope angle (°)")
-    ax.set_xlim(15, 45)
-    ax.set_ylim(0, 60)
     ax.legend(fontsize=8)
     ax.set_title(f"heap pour ensemble, dx = {a.dx} m", fontsize=9)
     fig.tight_layout()

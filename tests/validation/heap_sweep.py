@@ -27,6 +27,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from cases import heap  # noqa: E402
+from cases.heap_figures import slope_against_phi_axes  # noqa: E402
 from cases.runner import run_case  # noqa: E402
 from twophase.errors import BlowUpError  # noqa: E402
 from twophase.results import Result  # noqa: E402
@@ -79,9 +80,7 @@ def main():
     out.mkdir(parents=True, exist_ok=True)
     (out / "summary.json").write_text(json.dumps(rows, indent=1))
     fig, ax = plt.subplots(figsize=(5, 4))
-    p = np.array([10.0, 50.0])
-    ax.fill_between(p, p - 3, p + 3, color="0.85", label="φ ± 3°")
-    ax.plot(p, p, "k--", lw=0.8)
+    slope_against_phi_axes(ax)
     for mode, mk in (("pour", "o"), ("collapse", "s")):
         pts = [r for r in rows.values() if r["mode"] == mode]
         for r in pts:
@@ -89,10 +88,6 @@ def main():
             ax.plot(r["phi"], r["slope"], mk, color="C0" if mode == "pour" else "C1", mfc=None if done else "none")
         if pts:
             ax.plot([], [], mk, color="C0" if mode == "pour" else "C1", label=f"{mode} (open: run stopped)")
-    ax.set_xlabel("φ (°)")
-    ax.set_ylabel("final slope angle (°)")
-    ax.set_xlim(15, 45)
-    ax.set_ylim(0, 60)
     ax.legend(fontsize=8)
     ax.set_title(f"heap slope vs φ, dx = {a.dx} m", fontsize=9)
     fig.tight_layout()
