@@ -74,9 +74,11 @@ SETTINGS = (
     Setting("hold_at_floor", True, "", "stress-free grains touching the no-slip floor stick to it (solids/walls.py "
             "hold_unstressed_at_no_slip; measured: without it the toe of a phi = 20 pour creeps at 1e-2 to 3e-2 m/s)"),
     Setting("dilate_to_critical_state", True, "", "a dilating particle stops at the critical packing nu_c(p) of its "
-            "cell's pressure, not at nu_min (solids/continuity.py; off: avalanches run out stress-free)"),
+            "cell's pressure, not at nu_min (solids/continuity.py; off: one long step can dilate sheared material to "
+            "nu_min, where it carries no stress)"),
     Setting("deposit_packing", 0.0, "", "packing at which landed stress-free material starts to carry stress "
-            "(solids/continuity.py; 0: the mid packing (nu_min + nu_max)/2)", lo=0.0, hi=1.0, hi_open=True),
+            "(solids/continuity.py): 0 for the mid packing (nu_min + nu_max)/2, else nu_min < deposit_packing < nu_max",
+            lo=0.0, hi=1.0, hi_open=True),
     Setting("floor_friction", 30.0, "deg", "floor friction angle (floor = friction)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("dx", 0.025, "m", "grid spacing", lo=0.005, hi=0.1),
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),
