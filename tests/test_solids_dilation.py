@@ -8,7 +8,7 @@ long step cannot carry sheared material past its critical state into the stress-
 
 The system test is a layer 0.1 m deep at nu0 = 0.45 on a no-slip incline of 60 deg (phi = 30 deg),
 with a free downhill end, after 0.2 s in steps of 0.01 s. Measured at dx 0.025 in the lowest two
-rows of the flowing middle (x 0.3-0.5 m): nu - nu_min within 3-8 % of nu_c(p) - nu_min, and the
+rows of the flowing middle (x 0.3-0.5 m): p 228-609 Pa, nu - nu_min 0.1-7 % below nu_c(p) - nu_min, and the
 in-plane mobilised friction sin phi_mob = R / (-sigma_m) of the cells' Mohr circles 0.46-0.50
 against sin 30 deg = 0.5."""
 import math
