@@ -268,8 +268,7 @@ class SolidsModel:
         self.particle_divergence = particle_divergence(P, ug, vg, cell_active, stressed, g.dx)
         nu_floor = None
         if self.dilate_to_critical_state:  # a dilating particle stops at the critical packing of its cell's p
-            lam = self.solver.lam[:op.n_cells]
-            nu_floor = critical_packing(-(lam[:, 0] + lam[:, 1] + lam[:, 2])[ic * g.ny + jc] / 3.0, mat)
+            nu_floor = critical_packing(self.cell_pressure(), mat).ravel()[ic * g.ny + jc]
         nu_new = compacted_fraction(P.nu, self.particle_divergence, stressed, dt, mat.nu_min, mat.nu_max, nu_floor,
                                     self.deposit_packing)
         # a stressed cell's compaction is taken by its loosest particles first (solids/compaction.py)
@@ -342,6 +341,11 @@ class SolidsModel:
         }
 
     # --- the Model contract ------------------------------------------------------------------
+    def cell_pressure(self):
+        """Pressure p = -(sxx + syy + szz)/3 at cell centres (Pa, compression positive), (nx, ny)."""
+        sxx, syy, szz, _ = self.cell_stress()
+        return -(sxx + syy + szz) / 3.0
+
     def cell_stress(self):
         """Stress at cell centres (Pa, tension positive): sxx, syy, szz, sxy, each (nx, ny)."""
         n = self.op.n_cells
@@ -369,7 +373,7 @@ class SolidsModel:
 
     def fields(self) -> dict:
         sxx, syy, szz, sxy = self.cell_stress()
-        p = -(sxx + syy + szz) / 3.0
+        p = self.cell_pressure()
         out = {
             "nu": Field(self.nu, "cell", ""),
             "mass_fraction": Field(self.mass_fraction, "cell", ""),
