@@ -72,7 +72,7 @@ SETTINGS = (
     Setting("phi", 30.0, "deg", "angle of internal friction", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("floor", "no-slip", "", "the floor: no-slip, or Coulomb friction of angle floor_friction", choices=("no-slip", "friction")),
     Setting("hold_at_floor", True, "", "stress-free grains touching the no-slip floor stick to it (solids/walls.py "
-            "hold_unstressed_at_no_slip; measured: without it the toe of a phi = 20 pour creeps at 1e-2 to 3e-2 m/s)"),
+            "hold_unstressed_at_no_slip; measured: without it the toe of a phi = 20 pour creeps at 1.7e-2 to 7.9e-2 m/s)"),
     Setting("dilate_to_critical_state", True, "", "a dilating particle stops at the critical packing nu_c(p) of its "
             "cell's pressure, not at nu_min (solids/continuity.py; off: one long step can dilate sheared material to "
             "nu_min, where it carries no stress)"),

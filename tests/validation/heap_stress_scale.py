@@ -14,9 +14,12 @@ up to n times the Mohr-Coulomb ratio (equations.md section 3). A heap whose over
 against C sits at p << p_c and is stronger than Mohr-Coulomb; one with Pi ~ 1 sits near the
 critical state, where the model is Mohr-Coulomb. Draws slope_vs_stress_scale.png.
 
-Measured (phi = 30, dx 0.0125): 27.4 / 28.2 / 32.8 / 38.3 / 45.0 deg for Pi = 0.8 / 2.4 / 7.1 / 21 / 69.
-The trend with Pi is the finding; single slopes are not grid-converged (at c' = 0.15 and phi = 20 /
-30 / 40: 20.3 / 29.2 / 39.2 deg at dx 0.0125, 26.3 / 38.2 / 33.6 deg at dx 0.00625).
+Measured (phi = 30, dx 0.0125, the case's defaults): 30.5 / 29.1 / 35.9 / 35.5 / 44.5 deg for
+Pi = 0.8 / 2.3 / 7.1 / 21 / 69. Before the heap's dilation floor (--set dilate_to_critical_state=false):
+27.4 / 28.2 / 32.8 / 38.3 / 45.0 deg. The trend with Pi is the finding; single slopes are not
+grid-converged (c' = 0.15, 3 s of settling, phi = 20 / 30 / 40, mean of the pours of
+heap_ensemble.py: 18.1 / 27.9 / 35.5 deg at dx 0.025, 20.5 / 31.6 / 40.9 at 0.0125, 21.5 / 34.9 /
+37.1 at 0.00625).
 """
 from __future__ import annotations
 
