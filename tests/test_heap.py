@@ -14,9 +14,10 @@ from twophase.errors import InputError
 RHO, G = 3000.0, 9.81
 # The coarsest grid on which the default pour forms a heap that comes to rest: at dx = 0.04 m it
 # measured 17.8 or 24.7 deg (11 or 30 outputs) and still moved at > 1e-3 m/s; at dx = 0.03125 m no
-# flank could be fitted. At dx = 0.025 m, phi = 30, with the floor holding stress-free grains:
-# 26.8 / 27.3 / 30.3 deg for 11 / 20 / 30 outputs (the output times move the CFL steps, and the last
-# avalanche with them), at rest 0.6 / 0.3 / 0.8 s after the feed stops.
+# flank could be fitted. At dx = 0.025 m, phi = 30, with the case's defaults (the floor holding
+# stress-free grains, dilation ending at the critical state): 34.8 / 31.1 / 28.7 deg for 11 / 20 / 30
+# outputs (the output times move the CFL steps, and the last avalanche with them), at rest 0.40 /
+# 0.56 / 0.41 s after the feed stops.
 COARSE_DX = 0.025  # m
 SLOPE_BAND = 5.0  # deg
 
