@@ -11,6 +11,13 @@ width, or the back wall of a channel, as in the 2-D experiments of Lube et al. 2
 72, 041301, and Lajeunesse et al. 2005, Phys. Fluids 17, 103302); it is released at t = 0 and the
 run lasts settle_time.
 
+mode = wedge: a heap already formed, a symmetric triangle of slope wedge_slope and half base
+wedge_half_base centred on the floor, at nu0 and at rest, is released at t = 0 and the run lasts
+settle_time. It tests slope stability directly, without the avalanches that build a poured heap:
+a cohesionless Mohr-Coulomb slope is statically admissible for beta < phi (factor of safety
+tan phi / tan beta, targets.md "Heaps"), so a wedge below phi should stay at rest and keep its
+slope, and one above phi should slump (tests/validation/static_wedge.py sweeps beta).
+
 The floor is rough, no-slip or Coulomb friction of angle floor_friction: on a frictionless floor
 no heap can stand (its base slides out). With hold_at_floor (default) stress-free grains touching
 the no-slip floor stick to it (solids/walls.py); without it the thin, stress-free toe of a pour
@@ -39,7 +46,7 @@ angle and then stays at rest.
 Recorded series (beside the model's max_speed, solids_mass, ...): slope_angle, slope_left,
 slope_right (deg; cases/heap_surface.py defines them: least-squares lines through the free surface
 h(x) between 20 % and 80 % of the heap height, mean of both flanks), heap_height (m), runout (m, the
-deposit's reach beyond the column, collapse mode; the half base width, pour mode), fed_mass (kg/m),
+deposit's reach beyond the column, collapse mode; the half base width, pour and wedge modes), fed_mass (kg/m),
 mass_balance (kg/m: solids_mass - initial - fed, zero to round-off), loose_fraction (share of the
 particles below nu_min), max_speed_loose (m/s, the fastest of them). A slope that cannot be fitted
 (no heap yet, a flank of fewer than 3 bins) is recorded as 0 (series must be finite). While the stream falls the bins
@@ -58,6 +65,7 @@ from cases.heap_surface import slope_angle, surface_profile
 from cases.settings import STRESS_MODEL_SETTINGS, Setting, spacing_setting, spacing_tolerance
 from solids.feed import Feed
 from solids.model import SolidsModel
+from solids.particles import seed_block
 from twophase.errors import InputError
 from twophase.scene import Block, Boundaries, Domain, GranularMaterial, Scene, TimeControl, Wall
 
@@ -67,7 +75,8 @@ G = 9.81
 L_REF = 1.0  # m, the length scale of C = c' rho_s g L (as in passive-earth-pressure)
 
 SETTINGS = (
-    Setting("mode", "pour", "", "pour through a feed, or collapse a column", choices=("pour", "collapse")),
+    Setting("mode", "pour", "", "pour through a feed, collapse a column, or release a pre-formed wedge",
+            choices=("pour", "collapse", "wedge")),
     *STRESS_MODEL_SETTINGS,
     Setting("phi", 30.0, "deg", "angle of internal friction", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("floor", "no-slip", "", "the floor: no-slip, or Coulomb friction of angle floor_friction", choices=("no-slip", "friction")),
@@ -95,7 +104,10 @@ SETTINGS = (
             "(0: pour onto the bare floor)", lo=0.0),
     Setting("column_width", 0.2, "m", "collapse: column width L0 (against the left wall)", lo=0.0, lo_open=True),
     Setting("column_height", 0.2, "m", "collapse: column height H0", lo=0.0, lo_open=True),
-    Setting("nu0", 0.55, "", "initial solids fraction of the column (collapse) or the bed (pour)", lo=0.0, hi=1.0, lo_open=True, hi_open=True),
+    Setting("wedge_slope", 25.0, "deg", "wedge: slope beta of the pre-formed heap", lo=0.0, hi=90.0, lo_open=True,
+            hi_open=True),
+    Setting("wedge_half_base", 0.35, "m", "wedge: half base of the pre-formed heap", lo=0.0, lo_open=True),
+    Setting("nu0", 0.55, "", "initial solids fraction of the column (collapse), the wedge or the bed (pour)", lo=0.0, hi=1.0, lo_open=True, hi_open=True),
     Setting("density", 3000.0, "kg/m^3", "density rho_s of the solid material", lo=0.0, lo_open=True),
     Setting("nu_min", 0.4, "", "solids fraction below which the material carries no stress", lo=0.0, hi=1.0, hi_open=True),
     Setting("nu_max", 0.64, "", "maximum packing", lo=0.0, hi=1.0, lo_open=True, hi_open=True),
@@ -124,6 +136,7 @@ def build(settings: dict):
     walls = Boundaries(left=Wall("free-slip"), right=Wall("free-slip"), bottom=floor, top=Wall("free-slip"))
     pour = s["mode"] == "pour"
     blocks = ()
+    particles = None
     if pour:
         if not s["feed_height"] < height - dx:
             raise InputError(f"feed_height = {s['feed_height']} m must lie below the top of the domain less one cell: "
@@ -133,6 +146,9 @@ def build(settings: dict):
         if s["bed_depth"] > 0:
             blocks = (Block(0.0, length, 0.0, s["bed_depth"], s["nu0"]),)
         end_time = s["feed_time"] + s["settle_time"]
+    elif s["mode"] == "wedge":
+        particles = wedge_particles(s, length, height)
+        end_time = s["settle_time"]
     else:
         if not (s["column_width"] < length and s["column_height"] < height):
             raise InputError(f"the column {s['column_width']} x {s['column_height']} m must fit inside the domain "
@@ -151,9 +167,23 @@ def build(settings: dict):
     model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], feed=feed, cap_at_cell_packing=s["cap_at_cell_packing"],
                         spacing_tolerance=spacing_tolerance(s), hold_at_no_slip=s["hold_at_floor"],
                         dilate_to_critical_state=s["dilate_to_critical_state"],
-                        deposit_packing=s["deposit_packing"] or None)
+                        deposit_packing=s["deposit_packing"] or None, particles=particles)
     model.case_settings = dict(s)
     return scene, model
+
+
+def wedge_particles(s, length, height):
+    """The particles of the pre-formed wedge: the lattice of a block (solids.particles.seed_block) cut
+    to the triangle y < (half base - |x - L/2|) tan(beta), at nu0 and at rest."""
+    half, beta = s["wedge_half_base"], math.radians(s["wedge_slope"])
+    top = half * math.tan(beta)
+    if not (2.0 * half < length and top < height - s["dx"]):
+        raise InputError(f"the wedge (half base {half:g} m, slope {s['wedge_slope']:g} deg, height {top:.4g} m) must fit "
+                         f"inside the domain {length:g} x {height:g} m less a cell at the top: valid 2 wedge_half_base < "
+                         f"length and wedge_half_base tan(wedge_slope) < height - dx")
+    block = Block(0.5 * length - half, 0.5 * length + half, 0.0, top, s["nu0"])
+    P = seed_block(block, s["dx"], s["particles_per_cell"], s["density"])
+    return P.keep(P.y < (half - np.abs(P.x - 0.5 * length)) * math.tan(beta))
 
 
 def stream_fall_time(s) -> float:
@@ -175,8 +205,8 @@ def measure(x, y, t, s, length):
 
 
 def runout(x, s, length) -> float:
-    """Collapse: the front's advance beyond the column, max x_p + h/2 - column_width (m). Pour: the
-    half base, the larger distance from the feed axis to a particle's far side (m)."""
+    """Collapse: the front's advance beyond the column, max x_p + h/2 - column_width (m). The
+    half base (pour, wedge), the larger distance from the domain centre to a particle's far side (m)."""
     if not len(x):
         return 0.0
     half = 0.5 * s["dx"] / s["particles_per_cell"]

@@ -116,6 +116,8 @@ def test_heap_settings_refuse_bad_input():
         resolve(heap.SETTINGS, {"phi": 95})
     with pytest.raises(InputError, match="deposit_packing"):
         heap.build(resolve(heap.SETTINGS, {"deposit_packing": 0.3}))  # below nu_min = 0.4
+    with pytest.raises(InputError, match="wedge_half_base"):  # 0.35 tan 36 deg = 0.254 m > height 0.25 m
+        heap.build(resolve(heap.SETTINGS, {"mode": "wedge", "wedge_slope": 36.0}))
 
 
 # --- the pour: what a heap does (targets.md) -------------------------------------------------------
@@ -192,3 +194,49 @@ def test_mean_slope_of_six_pours_is_within_3_deg_of_phi(phi, tmp_path):
     assert abs(np.mean(slopes) - phi) <= 3.0
     if phi >= 30.0:
         assert at_rest >= 5
+
+
+# --- the pre-formed wedge: slope stability without the avalanches of a pour -------------------------
+def wedge(tmp_path, **kw):
+    settings = {"mode": "wedge", "dx": COARSE_DX, "outputs": 10, **kw}
+    return run_case(heap, settings, out=tmp_path, progress=False, plot=False)
+
+
+def test_wedge_mode_seeds_the_triangle_at_rest(tmp_path):
+    """The wedge is the lattice triangle of its slope and half base, at nu0, with its mass kept."""
+    res = wedge(tmp_path, phi=20, wedge_slope=16.0, settle_time=0.2)
+    s = res.series
+    area = 0.35 * 0.35 * np.tan(np.radians(16.0))  # m^2 per unit depth
+    assert s["solids_mass"][0] == pytest.approx(RHO * 0.55 * area, rel=0.05)  # lattice staircase of the edges
+    assert np.all(s["solids_mass"] == s["solids_mass"][0])
+    assert s["max_speed"][0] == 0.0
+    assert abs(s["slope_angle"][0] - 16.0) <= 1.0  # the slope measurement of a lattice triangle
+
+
+def test_wedge_below_phi_stays_at_rest(tmp_path):
+    """A cohesionless slope below phi is statically admissible (factor of safety tan phi / tan beta,
+    targets.md "Heaps"), so a wedge of 16 deg at phi = 20 must stay where it is: measured 5.4e-7 m/s
+    after 1 s, slope unchanged to 0.01 deg (default n = 5 envelope, nu0 = 0.55)."""
+    s = wedge(tmp_path, phi=20, wedge_slope=16.0).series
+    assert s["max_speed"].max() < 1e-4
+    assert abs(s["slope_angle"][-1] - s["slope_angle"][0]) < 0.1
+
+
+def test_mohr_coulomb_wedge_above_phi_slumps_below_it(tmp_path):
+    """With n = 1.03 the envelope is Mohr-Coulomb's to 3 % (report eq. 7 at p << p_c: A = n p sin phi),
+    and no cohesionless slope stands steeper than phi: a 40 deg wedge at phi = 30 must slump. Measured
+    at dx 0.025, 1.5 s: to 22.8 deg (its collapse overshoots phi, as a dam-break of sand does)."""
+    s = wedge(tmp_path, phi=30, n=1.03, wedge_slope=40.0, wedge_half_base=0.2, settle_time=1.5).series
+    assert s["max_speed"].max() > 0.1  # it failed
+    assert s["slope_angle"][-1] < 30.0
+
+
+def test_dense_wedge_far_steeper_than_phi_stands_with_the_n_5_envelope(tmp_path):
+    """Below its critical pressure the report's envelope is stronger than Mohr-Coulomb: eq. 7 gives
+    A -> n p sin phi for p << p_c, five times the critical-state strength for n = 5. A wedge 0.2 m high
+    at nu0 = 0.55 (p_c = 1.7 C = 24.5 kPa against about 3 kPa at its base) therefore stands at 32 deg
+    with phi = 20: measured 3.8e-6 m/s after 1 s. A poured heap at this scale gets near phi only
+    because its avalanches dilate to the critical state (dilate_to_critical_state), where A = p sin phi."""
+    s = wedge(tmp_path, phi=20, wedge_slope=32.0).series
+    assert s["max_speed"][-1] < 1e-3
+    assert abs(s["slope_angle"][-1] - s["slope_angle"][0]) < 0.1
