@@ -15,10 +15,20 @@ t_k falls, where a body leaving the inlet at t_k would be by then, in free fall:
 
     y = y_f - V (t - t_k) - g (t - t_k)^2 / 2,      v = -V - g (t - t_k).
 
+A heap that grows up to the inlet chokes it: once material that carries stress (material at rest
+or in frictional flow, not the stream) lies within one lattice row of the inlet under its opening,
+the feed stops for good (Feed.choke), as a funnel stops when its cone reaches the outlet. Without
+this the feed would go on inserting rows inside the heap.
+
+A rising inlet (rise_clearance > 0, as a funnel lifted while the cone grows) instead moves up
+whenever the stressed material under its opening comes closer than rise_clearance: the inlet is then
+held rise_clearance above that material, so the stream always falls about that far onto the heap.
+It rises at most to max_height (the domain's top less a cell); beyond that it chokes as above.
+
 The feed is the only place particles are created. fed_mass is the sum of the masses of every
 particle inserted, so that at every time the mass inside equals the initial mass plus fed_mass to
 round-off (fewer only where an outflow boundary has removed some). Its state (rows delivered and
-fed_mass) is part of the model's restart state.
+fed_mass, and the time it stopped if it was choked) is part of the model's restart state.
 """
 from __future__ import annotations
 
@@ -37,12 +47,15 @@ class Feed:
     rho_s (kg/m^3), ``spacing`` h (m), ``gravity`` |g| (m/s^2), ``nu_max`` the maximum packing
     (the stream's nu_f must stay below it)."""
 
-    def __init__(self, rate, x_centre, width, height, speed, end_time, density, spacing, gravity, nu_max):
+    def __init__(self, rate, x_centre, width, height, speed, end_time, density, spacing, gravity, nu_max,
+                 rise_clearance=0.0, max_height=math.inf):
         check_range("feed_rate", rate, 0, None, lo_open=True, unit="kg/s per m")
         check_range("feed_width", width, 0, None, lo_open=True, unit="m")
         check_range("feed_speed", speed, 0, None, lo_open=True, unit="m/s")
         check_range("feed_time", end_time, 0, None, unit="s")
         check_range("spacing", spacing, 0, None, lo_open=True, unit="m")
+        check_range("feed_clearance", rise_clearance, 0, None, unit="m")
+        self.rise_clearance, self.max_height = float(rise_clearance), float(max_height)
         self.rate, self.x_centre, self.width, self.height = float(rate), float(x_centre), float(width), float(height)
         self.speed, self.end_time, self.gravity = float(speed), float(end_time), float(gravity)
         self.nu = self.rate / (density * self.speed * self.width)
@@ -59,6 +72,7 @@ class Feed:
         self.total_rows = int(math.floor(self.end_time / self.period * (1 + 1e-12)))
         self.rows = 0  # rows delivered
         self.fed_mass = 0.0  # kg per m, the sum of the masses of the particles inserted
+        self.choked_at = None  # s: the time the heap reached the inlet (None: not choked)
 
     def rows_due(self, t: float) -> int:
         """Rows whose inlet time t_k = (k + 1) period is at or before t (s), at most those of the feed time."""
@@ -82,9 +96,51 @@ class Feed:
         self.fed_mass += float(new.mass.sum())
         return new
 
+    @property
+    def stop_time(self) -> float:
+        """The time (s) the feed stops: its end_time, or the time it was choked."""
+        return self.end_time if self.choked_at is None else self.choked_at
+
+    def outlet_buried(self, x, y, stressed) -> bool:
+        """Whether material that carries stress (particles at x, y (m) with ``stressed`` true) lies
+        under the opening within one lattice row h of the inlet: the top of a particle's share,
+        y + h/2, at or above height - h."""
+        near = stressed & (np.abs(x - self.x_centre) <= 0.5 * self.width) & (y + 0.5 * self.h >= self.height - self.h)
+        return bool(near.any())
+
+    def follow(self, x, y, stressed, t: float) -> None:
+        """After a step ending at t (s): raise a rising inlet to rise_clearance above the stressed
+        material under its opening (particles at x, y with ``stressed`` true), or choke the feed if
+        that material has reached the inlet (or a rising inlet its max_height)."""
+        if self.choked_at is not None or self.rows >= self.total_rows:
+            return
+        if self.rise_clearance > 0.0:
+            under = stressed & (np.abs(x - self.x_centre) <= 0.5 * self.width)
+            if under.any():
+                top = float(y[under].max()) + 0.5 * self.h
+                if top + self.rise_clearance > self.height:
+                    self.height = min(top + self.rise_clearance, self.max_height)
+        if self.outlet_buried(x, y, stressed):
+            self.choke(t)
+
+    def choke(self, t: float) -> None:
+        """Stop the feed at time t (s) for good: no row due after the ones already delivered."""
+        if self.choked_at is None and self.rows < self.total_rows:
+            self.choked_at = float(t)
+            self.total_rows = self.rows
+
     def get_state(self) -> dict:
-        return {"feed/rows": np.array(self.rows), "feed/fed_mass": np.array(self.fed_mass)}
+        st = {"feed/rows": np.array(self.rows), "feed/fed_mass": np.array(self.fed_mass),
+              "feed/height": np.array(self.height)}
+        if self.choked_at is not None:
+            st["feed/choked_at"] = np.array(self.choked_at)
+        return st
 
     def set_state(self, st) -> None:
         self.rows = int(st["feed/rows"])
         self.fed_mass = float(st["feed/fed_mass"])
+        if "feed/height" in st:
+            self.height = float(st["feed/height"])
+        if "feed/choked_at" in st:
+            self.choked_at = float(st["feed/choked_at"])
+            self.total_rows = self.rows

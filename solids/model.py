@@ -192,6 +192,9 @@ class SolidsModel:
                 self.time += dt
                 self.step_count += 1
                 if self.feed is not None:
+                    st = getattr(self, "particle_stressed", None)
+                    if st is not None and st.shape == self.particles.x.shape:  # a rising or choked inlet
+                        self.feed.follow(self.particles.x, self.particles.y, st, self.time)
                     self._add_particles(self.feed.insert(self.time))
                 return
             k = int(np.flatnonzero(bad)[0])
