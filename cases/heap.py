@@ -2,8 +2,21 @@
 
 mode = pour: a feed (solids/feed.py) at height feed_height above the floor, feed_width wide and
 centred on the domain, delivers feed_rate (kg/s per m) downward at feed_speed from t = 0 to
-feed_time; the material falls, lands and builds a heap; the run goes on settle_time after the
-feed stops. Particles are created only by the feed: the domain starts empty.
+feed_time; the material falls, lands and builds a heap; the run lasts feed_time + settle_time.
+Particles are created only by the feed: the domain starts empty. By default the inlet rises with
+the heap, feed_clearance (0.05 m) above the stressed material under it, as a funnel lifted while
+the cone grows, so the stream never falls much more than that onto the apex. With feed_clearance
+= 0 the inlet stays at feed_height, and a heap that grows up to it chokes the feed, which then
+stops early (solids/feed.py; the series feed_stop says when), as in a fixed-funnel test.
+
+Why the inlet rises (measured, tests/validation/heap_ensemble.py, 12 pours per phi at dx 0.025):
+with the earlier fixed inlet at 0.15 m under a 0.25 m roof, the phi = 30 and 40 heaps grew up to
+the inlet (0.16-0.19 m high) and the feed went on inserting its rows inside the heap; their mean
+slopes 31.1 / 38.2 deg depended on that. Choking the feed instead gives 18.6 / 26.5 / 33.0 deg for
+phi = 20 / 30 / 40, a free fall from 0.3 m 21.7 / 28.6 / 31.4 deg (the stream lands faster and
+spreads the heap), and the rising inlet 18.7 / 30.6 / 39.6 deg, at rest within 1 s of the feed
+stopping in 8 / 9 / 9 of 12 pours. None of these is converged in the time step: at cfl 0.125 the
+rising-inlet pours give 21.3 / 31.2 / 33.3 deg and almost none comes to rest.
 
 mode = collapse: a rectangular column column_width x column_height (aspect ratio a = height /
 width) at nu0 stands against the left wall (free-slip: the symmetry plane of a column of twice the
@@ -26,18 +39,22 @@ glides outwards. The side walls and the top are free-slip.
 With dilate_to_critical_state (default) sheared material stops dilating at the critical packing
 nu_c(p) of its pressure (solids/continuity.py): an avalanche keeps the stress and the Mohr-Coulomb
 friction of the critical state, where one long step could dilate it to nu_min, stress-free (measured over
-six pours per phi at dx 0.025, tests/validation/heap_ensemble.py: mean slopes 18.4 / 31.7 / 38.9 deg
-for phi = 20 / 30 / 40 with it, 16.3 / 29.5 / 36.6 without).
+six pours per phi at dx 0.025 with the earlier fixed inlet, tests/validation/heap_ensemble.py: mean
+slopes 18.4 / 31.7 / 38.9 deg for phi = 20 / 30 / 40 with it, 16.3 / 29.5 / 36.6 without).
 
 Landed material carries no stress until it has packed past nu_min; it packs at most to
 deposit_packing (default the mid packing 0.52), which therefore sets the strength p_c of a fresh
-heap. Measured over the same six pours: mean slopes 11.4 / 14.6 / 14.9 deg at 0.42, 18.2 / 26.5 /
+heap. Measured over the same six pours (fixed inlet): mean slopes 11.4 / 14.6 / 14.9 deg at 0.42, 18.2 / 26.5 /
 33.3 at 0.46, 18.8 / 29.3 / 39.1 at 0.50, 18.4 / 31.7 / 38.9 at 0.52 and 17.6 / 31.8 / 40.3 at 0.56:
 from 0.50 up the slope no longer depends on it.
 
-The slope depends on the stress scale: below p_c the n = 5 envelope is stronger than Mohr-Coulomb,
-so a heap that is small against C/(rho_s g) stands steeper than phi
-(tests/validation/heap_stress_scale.py).
+The slope depends on the stress scale: below p_c the n = 5 envelope is stronger than Mohr-Coulomb
+(report eq. 7: up to n times the critical-state strength), so a heap that is small against
+C/(rho_s g) stands steeper than phi (tests/validation/heap_stress_scale.py); a dense pre-formed wedge
+of 32 deg stands at phi = 20 (mode = wedge). A pour gets near phi only where its avalanches have
+dilated to the critical state. That softening, from the peak strength to the critical state, is
+rate-independent, and softening plasticity has no length or time scale of its own: a likely reason
+why the pours depend on dx and on the time step.
 
 What a heap should do (targets.md, "Heaps"): a cohesionless Mohr-Coulomb slope is stable up to
 beta = phi (factor of safety tan phi / tan beta), so a heap formed slowly stands at its friction
@@ -47,7 +64,10 @@ Recorded series (beside the model's max_speed, solids_mass, ...): slope_angle, s
 slope_right (deg; cases/heap_surface.py defines them: least-squares lines through the free surface
 h(x) between 20 % and 80 % of the heap height, mean of both flanks), heap_height (m), runout (m, the
 deposit's reach beyond the column, collapse mode; the half base width, pour and wedge modes), fed_mass (kg/m),
-mass_balance (kg/m: solids_mass - initial - fed, zero to round-off), loose_fraction (share of the
+mass_balance (kg/m: solids_mass - initial - fed, zero to round-off), inlet_clearance (m, pour: the
+inlet's height above the stressed heap under it; see inlet_clearance), feed_stop (s, pour: when the
+feed stops, feed_time or earlier if the heap chokes the inlet), feed_height (m, pour: the inlet's
+height, which a rising inlet changes), loose_fraction (share of the
 particles below nu_min), max_speed_loose (m/s, the fastest of them). A slope that cannot be fitted
 (no heap yet, a flank of fewer than 3 bins) is recorded as 0 (series must be finite). While the stream falls the bins
 under the inlet (feed_width + 2 dx wide) are left out of the profile.
@@ -81,7 +101,8 @@ SETTINGS = (
     Setting("phi", 30.0, "deg", "angle of internal friction", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("floor", "no-slip", "", "the floor: no-slip, or Coulomb friction of angle floor_friction", choices=("no-slip", "friction")),
     Setting("hold_at_floor", True, "", "stress-free grains touching the no-slip floor stick to it (solids/walls.py "
-            "hold_unstressed_at_no_slip; measured: without it the toe of a phi = 20 pour creeps at 1.7e-2 to 7.9e-2 m/s)"),
+            "hold_unstressed_at_no_slip; measured: without it the toe of a phi = 20 pour creeps at 5.2e-3 to 2.6e-2 m/s "
+            "in 5 of 6 pours)"),
     Setting("dilate_to_critical_state", True, "", "a dilating particle stops at the critical packing nu_c(p) of its "
             "cell's pressure, not at nu_min (solids/continuity.py; off: one long step can dilate sheared material to "
             "nu_min, where it carries no stress)"),
@@ -93,10 +114,12 @@ SETTINGS = (
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),
     Setting("cfl", 0.5, "", "CFL number of the adaptive step", lo=0.0, hi=1.0, lo_open=True),
     Setting("length", 1.0, "m", "domain length (floor)", lo=0.1, hi=20.0),
-    Setting("height", 0.25, "m", "domain height", lo=0.05, hi=10.0),
+    Setting("height", 0.4, "m", "domain height", lo=0.05, hi=10.0),
     Setting("feed_rate", 40.0, "kg/s per m", "mass rate Q of the feed", lo=0.0, lo_open=True),
     Setting("feed_width", 0.1, "m", "width w of the inlet", lo=0.0, lo_open=True),
     Setting("feed_height", 0.15, "m", "height of the inlet above the floor", lo=0.0, lo_open=True),
+    Setting("feed_clearance", 0.05, "m", "a rising inlet: it moves up to stay this far above the stressed heap under "
+            "it (0: the inlet stays at feed_height, and a heap that reaches it chokes the feed)", lo=0.0),
     Setting("feed_speed", 0.5, "m/s", "downward speed V of the stream at the inlet (nu_f = Q/(rho_s V w) < nu_max)", lo=0.0, lo_open=True),
     Setting("feed_time", 1.2, "s", "the feed runs from t = 0 to feed_time (pour)", lo=0.0, lo_open=True),
     Setting("settle_time", 1.0, "s", "simulated time after the feed stops (pour) or after the release (collapse)", lo=0.0, lo_open=True),
@@ -163,7 +186,8 @@ def build(settings: dict):
     feed = None
     if pour:
         feed = Feed(s["feed_rate"], 0.5 * length, s["feed_width"], s["feed_height"], s["feed_speed"], s["feed_time"],
-                    s["density"], dx / s["particles_per_cell"], G, s["nu_max"])
+                    s["density"], dx / s["particles_per_cell"], G, s["nu_max"], rise_clearance=s["feed_clearance"],
+                    max_height=height - dx)
     model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], feed=feed, cap_at_cell_packing=s["cap_at_cell_packing"],
                         spacing_tolerance=spacing_tolerance(s), hold_at_no_slip=s["hold_at_floor"],
                         dilate_to_critical_state=s["dilate_to_critical_state"],
@@ -186,17 +210,21 @@ def wedge_particles(s, length, height):
     return P.keep(P.y < (half - np.abs(P.x - 0.5 * length)) * math.tan(beta))
 
 
-def stream_fall_time(s) -> float:
-    """Time (s) for the stream to fall from the inlet to the floor: V t + g t^2 / 2 = feed_height."""
-    V, y = s["feed_speed"], s["feed_height"]
+def stream_fall_time(s, inlet_height=None) -> float:
+    """Time (s) for the stream to fall from the inlet to the floor: V t + g t^2 / 2 = y_f, the
+    inlet's height (default feed_height; a rising inlet is higher)."""
+    V, y = s["feed_speed"], s["feed_height"] if inlet_height is None else inlet_height
     return (-V + math.sqrt(V * V + 2 * G * y)) / G
 
 
-def measure(x, y, t, s, length):
-    """(Slope, bin centres, h) of particles at (x, y) at time t, settings s (see heap_surface)."""
+def measure(x, y, t, s, length, feed_stop=None, inlet_height=None):
+    """(Slope, bin centres, h) of particles at (x, y) at time t, settings s (see heap_surface);
+    feed_stop (s): when the feed stopped (default feed_time; earlier if the heap choked the inlet);
+    inlet_height (m): where the inlet is (default feed_height; a rising inlet is higher)."""
     dx = s["dx"]
     exclude = None
-    if s["mode"] == "pour" and t < s["feed_time"] + stream_fall_time(s):
+    stop = s["feed_time"] if feed_stop is None else feed_stop
+    if s["mode"] == "pour" and t < stop + stream_fall_time(s, inlet_height):
         half = 0.5 * s["feed_width"] + dx
         exclude = (0.5 * length - half, 0.5 * length + half)
     xc, h = surface_profile(x, y, length, dx, 0.5 * dx / s["particles_per_cell"], exclude)
@@ -218,16 +246,48 @@ def runout(x, s, length) -> float:
 def extra_series(model) -> dict:
     s, P, mat = model.case_settings, model.particles, model.material
     length = model.grid.length_x
-    slope, _, _ = measure(P.x, P.y, model.time, s, length)
+    stop = model.feed.stop_time if model.feed is not None else None
+    inlet = model.feed.height if model.feed is not None else None
+    slope, _, _ = measure(P.x, P.y, model.time, s, length, stop, inlet)
     fed = model.feed.fed_mass if model.feed is not None else 0.0
     loose = P.nu < mat.nu_min
     speed = np.sqrt(P.u ** 2 + P.v ** 2)
     nan0 = (lambda f: f.angle_deg if f is not None else 0.0)
+    extra = {}
+    if s["mode"] == "pour":
+        extra["inlet_clearance"] = inlet_clearance(model)
+        extra["feed_stop"] = stop
+        extra["feed_height"] = model.feed.height
     return {"slope_angle": slope.angle_deg if math.isfinite(slope.angle_deg) else 0.0, "slope_left": nan0(slope.left), "slope_right": nan0(slope.right),
             "heap_height": slope.height, "runout": runout(P.x, s, length), "fed_mass": fed,
             "mass_balance": float(P.mass.sum()) - model.initial_mass - fed,
             "loose_fraction": float(loose.mean()) if P.count else 0.0,
-            "max_speed_loose": float(speed[loose].max()) if loose.any() else 0.0}
+            "max_speed_loose": float(speed[loose].max()) if loose.any() else 0.0, **extra}
+
+
+def inlet_clearance(model) -> float:
+    """Pour: the height (m) of the inlet (feed_height, or where a rising inlet has moved to) above
+    the top of the stressed material under it and a cell either side (the heap, not the falling
+    stream, which is stress-free); the inlet height while nothing there carries stress. When the
+    heap comes within one lattice row of a fixed inlet it chokes the feed (solids/feed.py): the pour
+    ends early with less than feed_rate x feed_time delivered, and the final heap is the cone that
+    reached the inlet (raise feed_height and height, or set feed_clearance, for a free pour)."""
+    s, P = model.case_settings, model.particles
+    stressed = getattr(model, "particle_stressed", None)
+    if stressed is None or stressed.shape != P.x.shape or not P.count:
+        return model.feed.height
+    under = stressed & (np.abs(P.x - 0.5 * model.grid.length_x) <= 0.5 * s["feed_width"] + s["dx"])
+    if not under.any():
+        return model.feed.height
+    top = float(P.y[under].max()) + 0.5 * s["dx"] / s["particles_per_cell"]
+    return model.feed.height - top
+
+
+def feed_stop_time(result) -> float:
+    """Pour: the time (s) the feed stopped, feed_time or the time the heap choked the inlet."""
+    if "feed_stop" in result.series:
+        return float(result.series["feed_stop"][-1])
+    return float(result.settings["feed_time"])
 
 
 def rest_time(result, threshold=1e-3) -> float:

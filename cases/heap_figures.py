@@ -59,13 +59,15 @@ def figures(result, out_dir: Path) -> list[Path]:
     s = _settings(result)
     length = result.grid.nx * result.grid.dx
     snaps = _snapshots(result)
+    stop = heap.feed_stop_time(result) if s["mode"] == "pour" else None
+    inlet = float(result.series["feed_height"][-1]) if "feed_height" in result.series else None
     paths = []
     # surface profile over time
     fig, ax = plt.subplots(figsize=(7, 3.5))
     cmap = plt.get_cmap("viridis")
     t_end = snaps[-1][0] if snaps else 1.0
     for t, st in snaps:
-        _, xc, h = heap.measure(st["particles/x"], st["particles/y"], t, s, length)
+        _, xc, h = heap.measure(st["particles/x"], st["particles/y"], t, s, length, stop, inlet)
         ax.plot(xc, h, color=cmap(t / t_end), lw=1)
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, t_end))
     fig.colorbar(sm, ax=ax, label="t (s)")
@@ -78,7 +80,7 @@ def figures(result, out_dir: Path) -> list[Path]:
     if snaps:
         t, st = snaps[-1]
         x, y, nu = st["particles/x"], st["particles/y"], st["particles/nu"]
-        slope, xc, h = heap.measure(x, y, t, s, length)
+        slope, xc, h = heap.measure(x, y, t, s, length, stop, inlet)
         fig, ax = plt.subplots(figsize=(7, 3.5))
         sc = ax.scatter(x, y, c=nu, s=2, cmap="cividis", vmin=float(s["nu_min"]) - 0.1, vmax=float(s["nu_max"]))
         fig.colorbar(sc, ax=ax, label="ν of the particles")
@@ -106,7 +108,7 @@ def figures(result, out_dir: Path) -> list[Path]:
     a1.semilogy(ser["time"], np.maximum(ser["max_speed"], 1e-12), ".-", label="max particle speed")
     a1.semilogy(ser["time"], np.maximum(ser["max_speed_loose"], 1e-12), ".", ms=3, label="max speed, ν < ν_min")
     a1.axhline(REST_SPEED, color="k", ls="--", lw=0.8, label="1e-3 m/s")
-    t_stop = s["feed_time"] if s["mode"] == "pour" else 0.0
+    t_stop = heap.feed_stop_time(result) if s["mode"] == "pour" else 0.0
     if s["mode"] == "pour":
         a1.axvline(t_stop, color="0.5", lw=0.8, label="feed stops")
     tr = heap.rest_time(result, REST_SPEED)

@@ -10,7 +10,8 @@ slope by several degrees. A single run therefore says little; this script pours 
 per output count and reports, for each phi, every run (final slope, final max speed, time to rest
 after the feed stops) and the ensemble: mean and standard deviation of the slope, how many runs are
 within phi +- 3 deg, and how many are at rest (max speed < 1e-3 m/s to the end, reached within 1 s
-of the feed stopping). Target (targets.md, "Heaps"; the issue): slope = phi +- 3 deg, at rest within
+of the feed stopping), and in how many the heap grew up to the inlet (heap.inlet_clearance below one
+cell: the feed then inserts its rows into the heap, so the slope measures the inlet height). Target (targets.md, "Heaps"; the issue): slope = phi +- 3 deg, at rest within
 1 s. Draws slope_ensemble.png (every run, the mean +- one standard deviation, the band) and writes
 ensemble.json.
 """
@@ -43,8 +44,11 @@ def one_pour(phi, outputs, dx, extra, out):
                    progress=False, plot=False)
     ser = res.series
     t_rest = heap.rest_time(res, REST_SPEED)
-    after = t_rest - float(res.settings["feed_time"]) if math.isfinite(t_rest) else math.nan
-    return {"phi": phi, "outputs": outputs, "slope": float(ser["slope_angle"][-1]),
+    stop = heap.feed_stop_time(res)  # feed_time, or when the heap choked the inlet
+    after = t_rest - stop if math.isfinite(t_rest) else math.nan
+    clear = float(np.min(ser["inlet_clearance"])) / dx  # cells between the inlet and the heap, at the closest
+    return {"phi": phi, "outputs": outputs, "slope": float(ser["slope_angle"][-1]), "min_clearance_cells": clear,
+            "feed_stop": stop, "fed_mass": float(ser["fed_mass"][-1]),
             "max_speed": float(ser["max_speed"][-1]), "rest_after_stop": after,
             "at_rest": bool(after <= REST_WITHIN + 1e-9), "wall_s": time.perf_counter() - t0}
 
@@ -54,7 +58,8 @@ def summary(rows, phi):
     s = np.array([x["slope"] for x in r])
     return {"phi": phi, "runs": len(r), "mean": float(s.mean()), "sd": float(s.std()),
             "in_band": int(np.sum(np.abs(s - phi) <= BAND)), "at_rest": int(sum(x["at_rest"] for x in r)),
-            "both": int(sum(abs(x["slope"] - phi) <= BAND and x["at_rest"] for x in r))}
+            "both": int(sum(abs(x["slope"] - phi) <= BAND and x["at_rest"] for x in r)),
+            "inlet_reached": int(sum(x["min_clearance_cells"] < 1.0 for x in r))}
 
 
 def main():
@@ -69,19 +74,23 @@ def main():
     extra = dict(kv.split("=", 1) for kv in a.set)
     phis = [float(p) for p in a.phis.split(",")]
     rows = []
-    print(f"{'phi':>4s} {'outputs':>7s} {'slope':>6s} {'vmax':>9s} {'rest':>5s} {'wall s':>6s}", flush=True)
+    print(f"{'phi':>4s} {'outputs':>7s} {'slope':>6s} {'vmax':>9s} {'rest':>5s} {'clear':>5s} {'wall s':>6s}", flush=True)
     for phi in phis:
         for k in (int(v) for v in a.outputs.split(",")):
             r = one_pour(phi, k, a.dx, extra, out / f"phi{phi:g}-outputs{k}")
             rows.append(r)
             rest = "-" if not math.isfinite(r["rest_after_stop"]) else f"{r['rest_after_stop']:.2f}"
-            print(f"{phi:4.0f} {k:7d} {r['slope']:6.1f} {r['max_speed']:9.2e} {rest:>5s} {r['wall_s']:6.0f}", flush=True)
+            print(f"{phi:4.0f} {k:7d} {r['slope']:6.1f} {r['max_speed']:9.2e} {rest:>5s} {r['min_clearance_cells']:5.1f} "
+                  f"{r['wall_s']:6.0f}", flush=True)
     sums = [summary(rows, phi) for phi in phis]
     print(f"\nensemble (dx = {a.dx} m{', ' + ', '.join(a.set) if a.set else ''}): slope within +-{BAND:g} deg of phi, "
           f"at rest (< {REST_SPEED:g} m/s) within {REST_WITHIN:g} s of the feed stopping")
     for s in sums:
         print(f"phi {s['phi']:4.0f}: mean {s['mean']:5.1f} sd {s['sd']:4.1f} deg; in band {s['in_band']}/{s['runs']}, "
-              f"at rest {s['at_rest']}/{s['runs']}, both {s['both']}/{s['runs']}")
+              f"at rest {s['at_rest']}/{s['runs']}, both {s['both']}/{s['runs']}; the heap reached the inlet in "
+              f"{s['inlet_reached']}/{s['runs']}")
+    print("(clear: the least height of the inlet above the stressed heap under it, in cells; below 1 the feed "
+          "inserts rows into the heap)")
     out.mkdir(parents=True, exist_ok=True)
     (out / "ensemble.json").write_text(json.dumps({"settings": {"dx": a.dx, **extra}, "runs": rows, "summary": sums},
                                                   indent=1))
