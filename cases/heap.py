@@ -117,7 +117,8 @@ SETTINGS = (
     Setting("height", 0.4, "m", "domain height", lo=0.05, hi=10.0),
     Setting("feed_rate", 40.0, "kg/s per m", "mass rate Q of the feed", lo=0.0, lo_open=True),
     Setting("feed_width", 0.1, "m", "width w of the inlet", lo=0.0, lo_open=True),
-    Setting("feed_height", 0.15, "m", "height of the inlet above the floor", lo=0.0, lo_open=True),
+    Setting("feed_height", 0.15, "m", "height of the inlet above the floor (where a rising inlet starts)", lo=0.0,
+            lo_open=True),
     Setting("feed_clearance", 0.05, "m", "a rising inlet: it moves up to stay this far above the stressed heap under "
             "it (0: the inlet stays at feed_height, and a heap that reaches it chokes the feed)", lo=0.0),
     Setting("feed_speed", 0.5, "m/s", "downward speed V of the stream at the inlet (nu_f = Q/(rho_s V w) < nu_max)", lo=0.0, lo_open=True),
@@ -164,6 +165,11 @@ def build(settings: dict):
         if not s["feed_height"] < height - dx:
             raise InputError(f"feed_height = {s['feed_height']} m must lie below the top of the domain less one cell: "
                              f"valid 0 < feed_height < {height - dx:g} m (raise height)")
+        row = dx / s["particles_per_cell"]
+        if 0.0 < s["feed_clearance"] <= row:
+            raise InputError(f"feed_clearance = {s['feed_clearance']} m: a rising inlet must stay more than one lattice row "
+                             f"(dx / particles_per_cell = {row:g} m) above the heap, or it chokes at once: valid "
+                             f"feed_clearance = 0 (a fixed inlet) or feed_clearance > {row:g} m")
         if not s["feed_width"] < length:
             raise InputError(f"feed_width = {s['feed_width']} m must be narrower than the floor length {length:g} m")
         if s["bed_depth"] > 0:

@@ -151,6 +151,8 @@ def test_heap_settings_refuse_bad_input():
         resolve(heap.SETTINGS, {"phi": 95})
     with pytest.raises(InputError, match="deposit_packing"):
         heap.build(resolve(heap.SETTINGS, {"deposit_packing": 0.3}))  # below nu_min = 0.4
+    with pytest.raises(InputError, match="feed_clearance"):  # within one lattice row (0.0125 m) of the heap
+        heap.build(resolve(heap.SETTINGS, {"feed_clearance": 0.01}))
     with pytest.raises(InputError, match="wedge_half_base"):  # 0.35 tan 36 deg = 0.254 m > height 0.25 m
         heap.build(resolve(heap.SETTINGS, {"mode": "wedge", "wedge_slope": 36.0, "height": 0.25}))
 
