@@ -28,7 +28,7 @@ It rises at most to max_height (the domain's top less a cell); beyond that it ch
 The feed is the only place particles are created. fed_mass is the sum of the masses of every
 particle inserted, so that at every time the mass inside equals the initial mass plus fed_mass to
 round-off (fewer only where an outflow boundary has removed some). Its state (rows delivered and
-fed_mass, and the time it stopped if it was choked) is part of the model's restart state.
+fed_mass, the inlet height, and the time it stopped if it was choked) is part of the model's restart state.
 """
 from __future__ import annotations
 
