@@ -11,7 +11,7 @@ stops early (solids/feed.py; the series feed_stop says when), as in a fixed-funn
 
 Why the inlet rises (measured, tests/validation/heap_ensemble.py, 12 pours per phi at dx 0.025):
 with the earlier fixed inlet at 0.15 m under a 0.25 m roof, the phi = 30 and 40 heaps grew up to
-the inlet (0.16-0.19 m high) and the feed went on inserting its rows inside the heap; their mean
+the inlet (their stressed tops within a cell of it, 0.15-0.19 m) and the feed went on inserting its rows inside the heap; their mean
 slopes 31.1 / 38.2 deg depended on that. Choking the feed instead gives 18.6 / 26.5 / 33.0 deg for
 phi = 20 / 30 / 40, a free fall from 0.3 m 21.7 / 28.6 / 31.4 deg (the stream lands faster and
 spreads the heap), and the rising inlet 18.7 / 30.6 / 39.6 deg, at rest within 1 s of the feed
