@@ -165,11 +165,6 @@ def build(settings: dict):
         if not s["feed_height"] < height - dx:
             raise InputError(f"feed_height = {s['feed_height']} m must lie below the top of the domain less one cell: "
                              f"valid 0 < feed_height < {height - dx:g} m (raise height)")
-        row = dx / s["particles_per_cell"]
-        if 0.0 < s["feed_clearance"] <= row:
-            raise InputError(f"feed_clearance = {s['feed_clearance']} m: a rising inlet must stay more than one lattice row "
-                             f"(dx / particles_per_cell = {row:g} m) above the heap, or it chokes at once: valid "
-                             f"feed_clearance = 0 (a fixed inlet) or feed_clearance > {row:g} m")
         if not s["feed_width"] < length:
             raise InputError(f"feed_width = {s['feed_width']} m must be narrower than the floor length {length:g} m")
         if s["bed_depth"] > 0:
@@ -278,15 +273,12 @@ def inlet_clearance(model) -> float:
     heap comes within one lattice row of a fixed inlet it chokes the feed (solids/feed.py): the pour
     ends early with less than feed_rate x feed_time delivered, and the final heap is the cone that
     reached the inlet (raise feed_height and height, or set feed_clearance, for a free pour)."""
-    s, P = model.case_settings, model.particles
+    P, feed = model.particles, model.feed
     stressed = getattr(model, "particle_stressed", None)
-    if stressed is None or stressed.shape != P.x.shape or not P.count:
-        return model.feed.height
-    under = stressed & (np.abs(P.x - 0.5 * model.grid.length_x) <= 0.5 * s["feed_width"] + s["dx"])
-    if not under.any():
-        return model.feed.height
-    top = float(P.y[under].max()) + 0.5 * s["dx"] / s["particles_per_cell"]
-    return model.feed.height - top
+    if stressed is None or stressed.shape != P.x.shape:
+        return feed.height
+    top = feed.stressed_top(P.x, P.y, stressed, margin=model.case_settings["dx"])
+    return feed.height if top is None else feed.height - top
 
 
 def feed_stop_time(result) -> float:

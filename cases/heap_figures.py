@@ -108,7 +108,7 @@ def figures(result, out_dir: Path) -> list[Path]:
     a1.semilogy(ser["time"], np.maximum(ser["max_speed"], 1e-12), ".-", label="max particle speed")
     a1.semilogy(ser["time"], np.maximum(ser["max_speed_loose"], 1e-12), ".", ms=3, label="max speed, ν < ν_min")
     a1.axhline(REST_SPEED, color="k", ls="--", lw=0.8, label="1e-3 m/s")
-    t_stop = heap.feed_stop_time(result) if s["mode"] == "pour" else 0.0
+    t_stop = stop if s["mode"] == "pour" else 0.0
     if s["mode"] == "pour":
         a1.axvline(t_stop, color="0.5", lw=0.8, label="feed stops")
     tr = heap.rest_time(result, REST_SPEED)

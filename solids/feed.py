@@ -54,8 +54,6 @@ class Feed:
         check_range("feed_speed", speed, 0, None, lo_open=True, unit="m/s")
         check_range("feed_time", end_time, 0, None, unit="s")
         check_range("spacing", spacing, 0, None, lo_open=True, unit="m")
-        check_range("feed_clearance", rise_clearance, 0, None, unit="m")
-        self.rise_clearance, self.max_height = float(rise_clearance), float(max_height)
         self.rate, self.x_centre, self.width, self.height = float(rate), float(x_centre), float(width), float(height)
         self.speed, self.end_time, self.gravity = float(speed), float(end_time), float(gravity)
         self.nu = self.rate / (density * self.speed * self.width)
@@ -66,6 +64,11 @@ class Feed:
         self.n_across = max(int(round(self.width / spacing)), 1)
         self.hx = self.width / self.n_across
         self.h = float(spacing)
+        if 0.0 < rise_clearance <= self.h or rise_clearance < 0.0:
+            raise InputError(f"feed_clearance = {rise_clearance} m: a rising inlet must stay more than one lattice row "
+                             f"(h = {self.h:g} m) above the heap, or it chokes at once: valid feed_clearance = 0 "
+                             f"(a fixed inlet) or feed_clearance > {self.h:g} m")
+        self.rise_clearance, self.max_height = float(rise_clearance), float(max_height)
         self.particle_mass = density * self.nu * self.hx * self.h
         self.row_mass = self.particle_mass * self.n_across
         self.period = self.row_mass / self.rate  # s between rows, = h / V
@@ -101,12 +104,18 @@ class Feed:
         """The time (s) the feed stops: its end_time, or the time it was choked."""
         return self.end_time if self.choked_at is None else self.choked_at
 
+    def stressed_top(self, x, y, stressed, margin=0.0):
+        """The top (m) of the material that carries stress (particles at x, y (m) with ``stressed``
+        true) under the opening widened by ``margin`` (m) each side: the highest y + h/2, the top
+        of a particle's share. None where no such particle is there."""
+        under = stressed & (np.abs(x - self.x_centre) <= 0.5 * self.width + margin)
+        return float(y[under].max()) + 0.5 * self.h if under.any() else None
+
     def outlet_buried(self, x, y, stressed) -> bool:
-        """Whether material that carries stress (particles at x, y (m) with ``stressed`` true) lies
-        under the opening within one lattice row h of the inlet: the top of a particle's share,
-        y + h/2, at or above height - h."""
-        near = stressed & (np.abs(x - self.x_centre) <= 0.5 * self.width) & (y + 0.5 * self.h >= self.height - self.h)
-        return bool(near.any())
+        """Whether material that carries stress lies under the opening within one lattice row h of
+        the inlet: its top (stressed_top) at or above height - h."""
+        top = self.stressed_top(x, y, stressed)
+        return top is not None and top >= self.height - self.h
 
     def follow(self, x, y, stressed, t: float) -> None:
         """After a step ending at t (s): raise a rising inlet to rise_clearance above the stressed
@@ -115,11 +124,9 @@ class Feed:
         if self.choked_at is not None or self.rows >= self.total_rows:
             return
         if self.rise_clearance > 0.0:
-            under = stressed & (np.abs(x - self.x_centre) <= 0.5 * self.width)
-            if under.any():
-                top = float(y[under].max()) + 0.5 * self.h
-                if top + self.rise_clearance > self.height:
-                    self.height = min(top + self.rise_clearance, self.max_height)
+            top = self.stressed_top(x, y, stressed)
+            if top is not None and top + self.rise_clearance > self.height:
+                self.height = min(top + self.rise_clearance, self.max_height)
         if self.outlet_buried(x, y, stressed):
             self.choke(t)
 

@@ -33,6 +33,7 @@ import numpy as np  # noqa: E402
 from cases import heap  # noqa: E402
 from cases.heap_figures import slope_against_phi_axes  # noqa: E402
 from cases.runner import run_case  # noqa: E402
+from cases.figure_files import save_figure  # noqa: E402
 
 BAND = 3.0  # deg
 REST_SPEED, REST_WITHIN = 1e-3, 1.0  # m/s, s after the feed stops
@@ -103,8 +104,7 @@ def main():
     ax.plot([], [], "o", color="C0", label="run (open: not at rest)")
     ax.legend(fontsize=8)
     ax.set_title(f"heap pour ensemble, dx = {a.dx} m", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(out / "slope_ensemble.png", dpi=120)
+    save_figure(fig, out / "slope_ensemble.png")
     print("wrote", out / "slope_ensemble.png", "and", out / "ensemble.json")
 
 

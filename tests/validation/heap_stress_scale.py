@@ -38,6 +38,7 @@ import numpy as np  # noqa: E402
 
 from cases import heap  # noqa: E402
 from cases.runner import run_case  # noqa: E402
+from cases.figure_files import save_figure  # noqa: E402
 
 SLOW_POUR = {"feed_rate": "10", "feed_time": "4.8", "outputs": "60"}
 
@@ -77,8 +78,7 @@ def main():
     ax.set_ylabel("final slope angle (°)")
     ax.legend(fontsize=8)
     ax.set_title(f"heap slope vs stress scale, φ = {a.phi}°, dx = {a.dx} m", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(out / "slope_vs_stress_scale.png", dpi=120)
+    save_figure(fig, out / "slope_vs_stress_scale.png")
     print("wrote", out / "slope_vs_stress_scale.png", "and", out / "summary.json")
 
 

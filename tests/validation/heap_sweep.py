@@ -29,6 +29,7 @@ import numpy as np  # noqa: E402
 from cases import heap  # noqa: E402
 from cases.heap_figures import slope_against_phi_axes  # noqa: E402
 from cases.runner import run_case  # noqa: E402
+from cases.figure_files import save_figure  # noqa: E402
 from twophase.errors import BlowUpError  # noqa: E402
 from twophase.results import Result  # noqa: E402
 
@@ -90,8 +91,7 @@ def main():
             ax.plot([], [], mk, color="C0" if mode == "pour" else "C1", label=f"{mode} (open: run stopped)")
     ax.legend(fontsize=8)
     ax.set_title(f"heap slope vs φ, dx = {a.dx} m", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(out / "slope_vs_phi.png", dpi=120)
+    save_figure(fig, out / "slope_vs_phi.png")
     print("wrote", out / "slope_vs_phi.png", "and", out / "summary.json")
 
 

@@ -24,7 +24,6 @@ import time
 from pathlib import Path
 
 import twophase  # noqa: F401  (first, before numpy: its one-thread OpenBLAS default)
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
@@ -33,15 +32,9 @@ import numpy as np  # noqa: E402
 
 from cases import heap  # noqa: E402
 from cases.runner import run_case  # noqa: E402
-from twophase.output import complete_checkpoints, read_checkpoint  # noqa: E402
+from cases.figure_files import save_figure  # noqa: E402
 
 REST_SPEED = 1e-3  # m/s
-
-
-def final_particles(path):
-    """The particle state of the run's last complete checkpoint."""
-    with h5py.File(path, "r") as f:
-        return read_checkpoint(f, complete_checkpoints(f)[-1]).state
 
 
 def one_wedge(beta, phi, dx, extra, out):
@@ -49,7 +42,7 @@ def one_wedge(beta, phi, dx, extra, out):
     res = run_case(heap, {"mode": "wedge", "wedge_slope": beta, "phi": phi, "dx": dx, **extra}, out=out,
                    progress=False, plot=False)
     ser, s = res.series, res.settings
-    st = final_particles(res.path)
+    st = res.checkpoint().state  # the particles at the end
     x, y = np.asarray(st["particles/x"]), np.asarray(st["particles/y"])
     speed = np.hypot(np.asarray(st["particles/u"]), np.asarray(st["particles/v"]))
     stressed = np.asarray(st["particle_stressed"], dtype=bool) if "particle_stressed" in st else np.zeros(len(x), bool)
@@ -104,8 +97,7 @@ def main():
     ax2.set_ylabel("final max speed (m/s)")
     ax2.legend(fontsize=8)
     ax1.set_title(f"static wedge, φ = {a.phi:g}°, dx = {a.dx} m", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(out / "static_wedge.png", dpi=120)
+    save_figure(fig, out / "static_wedge.png")
     print("wrote", out / "static_wedge.png", "and", out / "static_wedge.json")
 
 
