@@ -276,3 +276,28 @@ def test_dense_wedge_far_steeper_than_phi_stands_with_the_n_5_envelope(tmp_path)
     s = wedge(tmp_path, phi=20, wedge_slope=32.0).series
     assert s["max_speed"][-1] < 1e-3
     assert abs(s["slope_angle"][-1] - s["slope_angle"][0]) < 0.1
+
+
+# --- the stream's load: why the default pour flattens on finer grids --------------------------------
+GENTLE = {"feed_rate": 10.0, "feed_time": 4.8, "feed_speed": 0.1, "feed_clearance": 0.03, "deposit_packing": 0.42}
+
+
+def test_gentle_pour_slope_converges_in_the_step_and_the_grid(tmp_path):
+    """The default stream lands at about 1.1 m/s and presses on the apex with Q v / w = 440 Pa,
+    about the overburden of the heap; on finer grids the heap spreads under it (cases/heap.py). A
+    gentle pour (10 kg/s/m for 4.8 s at 0.1 m/s, 0.03 m clearance: 78 Pa) with deposits near the
+    critical state of the heap's pressure (deposit_packing 0.42) gives the same slope on both grids
+    and both steps.
+
+    Measured at phi = 20, 60 outputs: 17.5 deg (dx 0.025, cfl 0.5), 17.7 (cfl 0.25), 18.4
+    (dx 0.0125), in 4.5 / 5.8 / 15.4 s; the default pour gives 19.5 deg at dx 0.025 and 12.0 at
+    dx 0.0125. The gentle slopes stand 1.7-2.5 deg below phi and the heaps still creep (1.6e-2 to
+    7e-2 m/s at the end), so this tests the convergence, not the issue's band or its rest criterion."""
+    def slope(dx, cfl=0.5, **kw):
+        res = run_case(heap, {"dx": dx, "phi": 20, "outputs": 60, "cfl": cfl, **kw},
+                       out=tmp_path / f"{dx}-{cfl}-{len(kw)}", progress=False, plot=False)
+        return float(res.series["slope_angle"][-1])
+
+    gentle = [slope(COARSE_DX, **GENTLE), slope(COARSE_DX, cfl=0.25, **GENTLE),
+              slope(COARSE_DX / 2, **GENTLE)]
+    assert max(gentle) - min(gentle) <= 1.5
