@@ -60,37 +60,38 @@ What a heap should do (targets.md, "Heaps"): a cohesionless Mohr-Coulomb slope i
 beta = phi (factor of safety tan phi / tan beta), so a heap formed slowly stands at its friction
 angle and then stays at rest.
 
-Why the default pour flattens on finer grids, and a gentle pour that does not (measured with
+Why the default pour flattens on finer grids, and a gentle pour that flattens far less (measured with
 tests/validation/heap_ensemble.py). The default stream lands at about 1.1 m/s: it presses on the
 apex with Q v / w = 40 * 1.1 / 0.1 = 440 Pa, as much as the overburden of a heap 0.1 m high, and
 in a finer grid's pour half the heap's mass flows outwards during the feed, stressed and mostly
 below p_c (dx 0.0125, phi = 20, t = 1.2 s: 18.6 of 22.9 kg/m of moving flank material stressed),
 on slopes well below phi: the heap spreads under the stream's load, as a footing punches into the
-ground. A gentle pour, feed_rate=10 feed_time=4.8 feed_speed=0.1 feed_clearance=0.02 (0.03 at
-dx 0.025, where 0.02 is under a cell), presses with 64 Pa. With it and deposit_packing=0.42 (the
-critical packing nu_c(p) of the heap's base pressure: grains that arrive one by one come to rest
-from the surface avalanche at the critical state of its low pressure, not at the mid packing),
-the slope 1 s after the feed stops is converged in dx and in the step, 1-3 deg below phi
-(phi = 20 / 30 / 40; one to three pours each):
+ground. A gentle pour, feed_rate=10 feed_time=4.8 feed_speed=0.1 feed_clearance=0.03 (the same
+48 kg/m), presses with 78 Pa. With it and deposit_packing=0.42 (about the critical packing nu_c(p)
+of the heap's base pressure: grains that arrive one by one come to rest from the surface avalanche
+at the critical state, not at the mid packing), the slope 1 s after the feed stops depends far less
+on dx and on the step (phi = 20 / 30 / 40, mean of three pours, one at dx 0.00625):
 
     dx 0.025,   cfl 0.5 / 0.25 / 0.125:  17.5 / 27.2 / 36.7,  17.9 / 27.3 / 39.6,  18.4 / 28.4 / 40.2
-    dx 0.0125,  cfl 0.5:                 18.6 / 29.4 / 36.1 (three pours each; 18.4 / 30.0 / 38.4
-                                         for one pour each with the clearance of 0.03 m)
-    dx 0.00625, cfl 0.5:                 18.3 / 28.3 / 32.1 (phi = 40 still avalanching at 4e-2 m/s)
+    dx 0.0125,  cfl 0.5 / 0.25:          18.6 / 29.6 / 37.8 (sd 0.2 / 0.3 / 1.2),  18.1 / 30.1 / 35.7
+    dx 0.00625, cfl 0.5:                 18.3 / 26.8 / 33.1
 
 against 18.7 / 30.6 / 39.6, 12.8 / 21.1 / 29.1 and 9.4 / 16.6 deg for the default pour on those
-grids. Three things keep this from meeting the target:
-- the heaps do not come to rest: at dx 0.0125 0 / 1 / 2 of 3 are below 1e-3 m/s within 1 s of the
-  feed stopping, the others creep at 1e-3 to 5e-2 m/s, and at dx 0.025 after 3 s of settling they
-  stand at 17.4 / 25.8 / 30.5 deg;
+grids. At dx 0.0125 all three means are within 3 deg of phi. What keeps it from the target:
+- rest: within 1 s of the feed stopping 0 / 0 / 3 of 3 pours at dx 0.0125 (cfl 0.5), 1 / 1 / 0 of
+  1 at dx 0.00625. With 3 s of settling at dx 0.0125 the phi = 30 heaps stop 1.4-2.4 s after the
+  feed and keep 29.5 deg; the phi = 20 surfaces go on creeping at 5e-3 to 2e-2 m/s at 19.2 deg.
+  At dx 0.025 the heaps slump on (17.4 / 25.8 / 30.5 deg after 3 s);
+- not converged at the finest grid: phi = 30 and 40 stand 3-5 deg lower at dx 0.00625 than at
+  0.0125;
 - the slope is set by the deposit's strength, not by phi alone: at dx 0.025 deposit_packing 0.41 /
   0.42 / 0.44 give 15.5 / 21.6 / 27.8, 17.5 / 27.2 / 36.7 and 20.6 / 36.1 / 41.2 deg. p_c of the
   deposit is 0.04 / 0.09 / 0.20 C = 630 / 1340 / 2940 Pa against a base overburden of about
   1200 Pa: a deposit looser than the critical state of the heap's pressure compacts under it,
   and on the compaction side eq. 7 is weaker than Mohr-Coulomb; a denser one has the peak strength
-  of the dilating side (up to n times). phi comes out only for a deposit near the critical state;
-- with the default deposit_packing (0.52) the gentle pour stands steep (dx 0.0125: 20.3 / 36.1 deg
-  for phi = 20 / 30, at rest).
+  of the dilating side (up to n times). phi comes out only for a deposit near the critical state.
+  With the default deposit_packing (0.52) the gentle pour stands steep (dx 0.0125, clearance
+  0.02: 20.3 / 36.1 deg for phi = 20 / 30, at rest).
 
 Recorded series (beside the model's max_speed, solids_mass, ...): slope_angle, slope_left,
 slope_right (deg; cases/heap_surface.py defines them: least-squares lines through the free surface
