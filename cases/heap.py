@@ -66,8 +66,8 @@ apex with Q v / w = 40 * 1.1 / 0.1 = 440 Pa, as much as the overburden of a heap
 in a finer grid's pour half the heap's mass flows outwards during the feed, stressed and mostly
 below p_c (dx 0.0125, phi = 20, t = 1.2 s: 18.6 of 22.9 kg/m of moving flank material stressed),
 on slopes well below phi: the heap spreads under the stream's load, as a footing punches into the
-ground. A gentle pour, feed_rate=10 feed_time=4.8 feed_speed=0.1 feed_clearance=0.03 (the same
-48 kg/m), presses with 78 Pa. With it and deposit_packing=0.42 (about the critical packing nu_c(p)
+ground. A gentle pour (GENTLE_POUR: feed_rate=10 feed_time=4.8 feed_speed=0.1 feed_clearance=0.03,
+the same 48 kg/m) presses with 78 Pa. With it and deposit_packing=0.42 (about the critical packing nu_c(p)
 of the heap's base pressure: grains that arrive one by one come to rest from the surface avalanche
 at the critical state, not at the mid packing), the slope 1 s after the feed stops depends far less
 on dx and on the step (phi = 20 / 30 / 40, mean of three pours):
@@ -126,6 +126,10 @@ NAME = "heap"
 SUMMARY = "a heap poured through a narrow feed onto a rough floor, or a column collapse: slope angle against phi"
 G = 9.81
 L_REF = 1.0  # m, the length scale of C = c' rho_s g L (as in passive-earth-pressure)
+#: The gentle pour of the module text: the same 48 kg/m at a quarter of the rate, landing at about
+#: 0.78 m/s (78 Pa on the apex against the default's 440 Pa), deposits near the critical packing of
+#: the heap's base pressure. Its slope depends far less on dx and the step; it does not come to rest.
+GENTLE_POUR = {"feed_rate": 10.0, "feed_time": 4.8, "feed_speed": 0.1, "feed_clearance": 0.03, "deposit_packing": 0.42}
 
 SETTINGS = (
     Setting("mode", "pour", "", "pour through a feed, collapse a column, or release a pre-formed wedge",

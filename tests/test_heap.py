@@ -279,7 +279,7 @@ def test_dense_wedge_far_steeper_than_phi_stands_with_the_n_5_envelope(tmp_path)
 
 
 # --- the stream's load: why the default pour flattens on finer grids --------------------------------
-GENTLE = {"feed_rate": 10.0, "feed_time": 4.8, "feed_speed": 0.1, "feed_clearance": 0.03, "deposit_packing": 0.42}
+GENTLE = heap.GENTLE_POUR
 
 
 def test_gentle_pour_slope_converges_in_the_step_and_the_grid(tmp_path):

@@ -2,7 +2,7 @@
 
     python tests/validation/heap_ensemble.py [--dx 0.025] [--phis 20,30,40]
                                              [--outputs 11,20,25,30,35,40] [--out runs/heap-ensemble]
-                                             [--set key=value ...]
+                                             [--gentle] [--set key=value ...]
 
 A poured heap grows by avalanches, and where the last one stops is sensitive to the step sequence:
 at dx 0.025 changing only the number of outputs (which moves the adaptive CFL steps) moves the final
@@ -12,7 +12,8 @@ after the feed stops) and the ensemble: mean and standard deviation of the slope
 within phi +- 3 deg, and how many are at rest (max speed < 1e-3 m/s to the end, reached within 1 s
 of the feed stopping), and in how many the heap grew up to the inlet (heap.inlet_clearance below one
 cell: the feed then inserts its rows into the heap, so the slope measures the inlet height). Target (targets.md, "Heaps"; the issue): slope = phi +- 3 deg, at rest within
-1 s. Draws slope_ensemble.png (every run, the mean +- one standard deviation, the band) and writes
+1 s. --gentle pours the gentle protocol of cases/heap.py (heap.GENTLE_POUR), whose slope depends far
+less on dx and the step. Draws slope_ensemble.png (every run, the mean +- one standard deviation, the band) and writes
 ensemble.json.
 """
 from __future__ import annotations
@@ -69,10 +70,11 @@ def main():
     ap.add_argument("--phis", default="20,30,40")
     ap.add_argument("--outputs", default="11,20,25,30,35,40", help="one pour per output count")
     ap.add_argument("--out", default="runs/heap-ensemble")
+    ap.add_argument("--gentle", action="store_true", help="the gentle pour, heap.GENTLE_POUR (--set overrides it)")
     ap.add_argument("--set", action="append", default=[], help="extra setting key=value for every run")
     a = ap.parse_args()
     out = Path(a.out)
-    extra = dict(kv.split("=", 1) for kv in a.set)
+    extra = {**(heap.GENTLE_POUR if a.gentle else {}), **dict(kv.split("=", 1) for kv in a.set)}
     phis = [float(p) for p in a.phis.split(",")]
     rows = []
     print(f"{'phi':>4s} {'outputs':>7s} {'slope':>6s} {'vmax':>9s} {'rest':>5s} {'clear':>5s} {'wall s':>6s}", flush=True)
@@ -84,7 +86,8 @@ def main():
             print(f"{phi:4.0f} {k:7d} {r['slope']:6.1f} {r['max_speed']:9.2e} {rest:>5s} {r['min_clearance_cells']:5.1f} "
                   f"{r['wall_s']:6.0f}", flush=True)
     sums = [summary(rows, phi) for phi in phis]
-    print(f"\nensemble (dx = {a.dx} m{', ' + ', '.join(a.set) if a.set else ''}): slope within +-{BAND:g} deg of phi, "
+    label = (["gentle pour"] if a.gentle else []) + a.set
+    print(f"\nensemble (dx = {a.dx} m{', ' + ', '.join(label) if label else ''}): slope within +-{BAND:g} deg of phi, "
           f"at rest (< {REST_SPEED:g} m/s) within {REST_WITHIN:g} s of the feed stopping")
     for s in sums:
         print(f"phi {s['phi']:4.0f}: mean {s['mean']:5.1f} sd {s['sd']:4.1f} deg; in band {s['in_band']}/{s['runs']}, "
