@@ -62,13 +62,14 @@ angle and then stays at rest.
 
 Why the default pour flattens on finer grids, and a gentle pour that flattens far less (measured with
 tests/validation/heap_ensemble.py). The default stream lands at about 1.1 m/s: it presses on the
-apex with Q v / w = 40 * 1.1 / 0.1 = 440 Pa, as much as the overburden of a heap 0.1 m high, and
-in a finer grid's pour half the heap's mass flows outwards during the feed, stressed and mostly
-below p_c (dx 0.0125, phi = 20, t = 1.2 s: 18.6 of 22.9 kg/m of moving flank material stressed),
-on slopes well below phi: the heap spreads under the stream's load, as a footing punches into the
-ground. A gentle pour (GENTLE_POUR: feed_rate=10 feed_time=4.8 feed_speed=0.1 feed_clearance=0.03,
-the same 48 kg/m) presses with 78 Pa. With it and deposit_packing=0.42 (about the critical packing nu_c(p)
-of the heap's base pressure: grains that arrive one by one come to rest from the surface avalanche
+apex with Q v / w = 40 * 1.1 / 0.1 = 440 Pa, the overburden of 0.036 m of heap (a third of that
+at the base of a 0.1 m heap), on its weakest part. In a finer grid's pour half the heap's mass
+flows outwards during the feed, stressed and mostly below p_c (dx 0.0125, phi = 20, t = 1.2 s:
+18.6 of 22.9 kg/m of moving flank material stressed), on slopes well below phi: the heap spreads
+under the stream's load, as a footing punches into the ground. A gentle pour (GENTLE_POUR:
+feed_rate=10 feed_time=4.8 feed_speed=0.1 feed_clearance=0.03, the same 48 kg/m) presses with
+78 Pa. With it and deposit_packing=0.42 (about the critical packing nu_c(p) of the heap's base
+pressure: grains that arrive one by one come to rest from the surface avalanche
 at the critical state, not at the mid packing), the slope 1 s after the feed stops depends far less
 on dx and on the step (phi = 20 / 30 / 40, mean of three pours, nine at dx 0.0125 cfl 0.5):
 
@@ -80,8 +81,9 @@ against 18.7 / 30.6 / 39.6, 12.8 / 21.1 / 29.1 and 9.4 / 16.6 deg for the defaul
 grids. At dx 0.0125 all three means are within 3 deg of phi (single pours: 9 / 9 / 5 of 9).
 What keeps it from the target:
 - rest: within 1 s of the feed stopping 0 / 4 / 6 of 9 pours at dx 0.0125 (cfl 0.5; in the band
-  and at rest 0 / 4 / 4), 1 / 3 / 0 of 3 at dx 0.00625. With 3 s of settling at dx 0.0125 the phi = 30 heaps stop 1.4-2.4 s after the
-  feed and keep 29.5 deg; the phi = 20 surfaces go on creeping at 5e-3 to 2e-2 m/s at 19.2 deg.
+  and at rest 0 / 4 / 4), 1 / 3 / 0 of 3 at dx 0.00625. With 3 s of settling at dx 0.0125 the
+  phi = 30 heaps stop 1.4-2.4 s after the feed and keep 29.5 deg; the phi = 20 surfaces go on
+  creeping at 5e-3 to 2e-2 m/s at 19.2 deg.
   At dx 0.025 the heaps slump on (17.4 / 25.8 / 30.5 deg after 3 s). What still moves is the
   edge of the stressed region (traced in a static wedge, n = 1.03): its outermost loaded cell has
   a stress-free neighbour, so a vertical free side, and one stress per cell cannot hold that
@@ -90,11 +92,11 @@ What keeps it from the target:
 - not converged at the finest grid: phi = 30 and 40 stand 3.2 and 2.9 deg lower at dx 0.00625
   than at 0.0125, out of the band;
 - the slope is set by the deposit's strength, not by phi alone: at dx 0.025 deposit_packing 0.41 /
-  0.42 / 0.44 give 15.5 / 21.6 / 27.8, 17.5 / 27.2 / 36.7 and 20.6 / 36.1 / 41.2 deg. p_c of the
-  deposit is 0.04 / 0.09 / 0.20 C = 630 / 1340 / 2940 Pa against a base overburden of about
-  1200 Pa: a deposit looser than the critical state of the heap's pressure compacts under it,
-  and on the compaction side eq. 7 is weaker than Mohr-Coulomb; a denser one has the peak strength
-  of the dilating side (up to n times). phi comes out only for a deposit near the critical state.
+  0.42 / 0.44 give 15.5 / 21.6 / 27.8, 17.5 / 27.2 / 36.7 and 20.6 / 36.1 / 41.2 deg (phi = 20 /
+  30 / 40 each). p_c of the deposit is 0.04 / 0.09 / 0.20 C = 630 / 1340 / 2940 Pa against a base
+  overburden of 1200-1900 Pa (0.10-0.15 m of heap): a deposit looser than the critical state of
+  the heap's pressure compacts under it, and on the compaction side eq. 7 is weaker than
+  Mohr-Coulomb; a denser one has the peak strength of the dilating side (up to n times). phi comes out only for a deposit near the critical state.
   With the default deposit_packing (0.52) the gentle pour stands steep (dx 0.0125, clearance
   0.02: 20.3 / 36.1 deg for phi = 20 / 30, at rest).
 

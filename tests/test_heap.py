@@ -279,12 +279,11 @@ def test_dense_wedge_far_steeper_than_phi_stands_with_the_n_5_envelope(tmp_path)
 
 
 # --- the stream's load: why the default pour flattens on finer grids --------------------------------
-GENTLE = heap.GENTLE_POUR
-
 
 def test_gentle_pour_slope_converges_in_the_step_and_the_grid(tmp_path):
     """The default stream lands at about 1.1 m/s and presses on the apex with Q v / w = 440 Pa,
-    about the overburden of the heap; on finer grids the heap spreads under it (cases/heap.py). A
+    a third of the overburden at the base of the heap; on finer grids the heap spreads under it
+    (cases/heap.py). A
     gentle pour (10 kg/s/m for 4.8 s at 0.1 m/s, 0.03 m clearance: 78 Pa) with deposits near the
     critical state of the heap's pressure (deposit_packing 0.42) gives the same slope on both grids
     and both steps.
@@ -298,6 +297,6 @@ def test_gentle_pour_slope_converges_in_the_step_and_the_grid(tmp_path):
                        out=tmp_path / f"{dx}-{cfl}-{len(kw)}", progress=False, plot=False)
         return float(res.series["slope_angle"][-1])
 
-    gentle = [slope(COARSE_DX, **GENTLE), slope(COARSE_DX, cfl=0.25, **GENTLE),
-              slope(COARSE_DX / 2, **GENTLE)]
+    gentle = [slope(COARSE_DX, **heap.GENTLE_POUR), slope(COARSE_DX, cfl=0.25, **heap.GENTLE_POUR),
+              slope(COARSE_DX / 2, **heap.GENTLE_POUR)]
     assert max(gentle) - min(gentle) <= 1.5
