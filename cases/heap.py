@@ -71,17 +71,17 @@ feed_rate=10 feed_time=4.8 feed_speed=0.1 feed_clearance=0.03, the same 48 kg/m)
 78 Pa. With it and deposit_packing=0.42 (about the critical packing nu_c(p) of the heap's base
 pressure: grains that arrive one by one come to rest from the surface avalanche
 at the critical state, not at the mid packing), the slope 1 s after the feed stops depends far less
-on dx and on the step (phi = 20 / 30 / 40, mean of three pours, nine at dx 0.0125 cfl 0.5):
+on dx and on the step (phi = 20 / 30 / 40, mean of three pours; nine at dx 0.0125 cfl 0.5, six at 0.00625):
 
     dx 0.025,   cfl 0.5 / 0.25 / 0.125:  17.5 / 27.2 / 36.7,  17.9 / 27.3 / 39.6,  18.4 / 28.4 / 40.2
     dx 0.0125,  cfl 0.5 / 0.25:          18.6 / 29.4 / 37.4 (sd 0.2 / 0.8 / 1.7),  18.1 / 30.1 / 35.7
-    dx 0.00625, cfl 0.5:                 18.0 / 26.2 / 34.5 (sd 0.2 / 0.4 / 2.8)
+    dx 0.00625, cfl 0.5:                 17.8 / 26.7 / 34.0 (sd 0.3 / 1.4 / 2.4)
 
 against 18.7 / 30.6 / 39.6, 12.8 / 21.1 / 29.1 and 9.4 / 16.6 deg for the default pour on those
 grids. At dx 0.0125 all three means are within 3 deg of phi (single pours: 9 / 9 / 5 of 9).
 What keeps it from the target:
 - rest: within 1 s of the feed stopping 0 / 4 / 6 of 9 pours at dx 0.0125 (cfl 0.5; in the band
-  and at rest 0 / 4 / 4), 1 / 3 / 0 of 3 at dx 0.00625. With 3 s of settling at dx 0.0125 the
+  and at rest 0 / 4 / 4), 2 / 6 / 1 of 6 at dx 0.00625. With 3 s of settling at dx 0.0125 the
   phi = 30 heaps stop 1.4-2.4 s after the feed and keep 29.5 deg; the phi = 20 surfaces go on
   creeping at 5e-3 to 2e-2 m/s at 19.2 deg.
   At dx 0.025 the heaps slump on (17.4 / 25.8 / 30.5 deg after 3 s). What still moves is the
@@ -89,7 +89,7 @@ What keeps it from the target:
   a stress-free neighbour, so a vertical free side, and one stress per cell cannot hold that
   (sigma_xx = 0 with sigma_yy < 0 is outside any cohesionless envelope); it yields a little every
   step, a leak that shrinks with dx;
-- not converged at the finest grid: phi = 30 and 40 stand 3.2 and 2.9 deg lower at dx 0.00625
+- not converged at the finest grid: phi = 30 and 40 stand 2.7 and 3.4 deg lower at dx 0.00625
   than at 0.0125, out of the band;
 - the slope is set by the deposit's strength, not by phi alone: at dx 0.025 deposit_packing 0.41 /
   0.42 / 0.44 give 15.5 / 21.6 / 27.8, 17.5 / 27.2 / 36.7 and 20.6 / 36.1 / 41.2 deg (phi = 20 /
