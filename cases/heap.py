@@ -133,6 +133,7 @@ NAME = "heap"
 SUMMARY = "a heap poured through a narrow feed onto a rough floor, or a column collapse: slope angle against phi"
 G = 9.81
 L_REF = 1.0  # m, the length scale of C = c' rho_s g L (as in passive-earth-pressure)
+REST_SPEED = 1e-3  # m/s: the issue's "at rest", max particle speed below this
 #: The gentle pour of the module text: the same 48 kg/m at a quarter of the rate, landing at about
 #: 0.78 m/s (78 Pa on the apex against the default's 440 Pa), deposits near the critical packing of
 #: the heap's base pressure. Its slope depends far less on dx and the step; it does not come to rest.
@@ -318,8 +319,8 @@ def inlet_clearance(model) -> float:
     ends early with less than feed_rate x feed_time delivered, and the final heap is the cone that
     reached the inlet (raise feed_height and height, or set feed_clearance, for a free pour)."""
     P, feed = model.particles, model.feed
-    stressed = getattr(model, "particle_stressed", None)
-    if stressed is None or stressed.shape != P.x.shape:
+    stressed = model.stressed_particles()
+    if stressed is None:
         return feed.height
     top = feed.stressed_top(P.x, P.y, stressed, margin=model.case_settings["dx"])
     return feed.height if top is None else feed.height - top
@@ -332,8 +333,10 @@ def feed_stop_time(result) -> float:
     return float(result.settings["feed_time"])
 
 
-def rest_time(result, threshold=1e-3) -> float:
-    """The first output time (s) from which max_speed stays below threshold (m/s) to the end; nan if never."""
+def rest_time(result, threshold=None) -> float:
+    """The first output time (s) from which max_speed stays below threshold (m/s, default
+    REST_SPEED) to the end; nan if never."""
+    threshold = REST_SPEED if threshold is None else threshold
     v, t = result.series["max_speed"], result.series["time"]
     above = np.flatnonzero(v >= threshold)
     if not len(above):

@@ -23,7 +23,7 @@ import numpy as np  # noqa: E402
 from cases import heap  # noqa: E402
 from twophase.output import complete_checkpoints, read_checkpoint  # noqa: E402
 
-REST_SPEED = 1e-3  # m/s
+REST_SPEED = heap.REST_SPEED  # m/s
 
 
 def slope_against_phi_axes(ax, band=3.0):

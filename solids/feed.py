@@ -111,23 +111,18 @@ class Feed:
         under = stressed & (np.abs(x - self.x_centre) <= 0.5 * self.width + margin)
         return float(y[under].max()) + 0.5 * self.h if under.any() else None
 
-    def outlet_buried(self, x, y, stressed) -> bool:
-        """Whether material that carries stress lies under the opening within one lattice row h of
-        the inlet: its top (stressed_top) at or above height - h."""
-        top = self.stressed_top(x, y, stressed)
-        return top is not None and top >= self.height - self.h
-
     def follow(self, x, y, stressed, t: float) -> None:
         """After a step ending at t (s): raise a rising inlet to rise_clearance above the stressed
         material under its opening (particles at x, y with ``stressed`` true), or choke the feed if
         that material has reached the inlet (or a rising inlet its max_height)."""
         if self.choked_at is not None or self.rows >= self.total_rows:
             return
-        if self.rise_clearance > 0.0:
-            top = self.stressed_top(x, y, stressed)
-            if top is not None and top + self.rise_clearance > self.height:
-                self.height = min(top + self.rise_clearance, self.max_height)
-        if self.outlet_buried(x, y, stressed):
+        top = self.stressed_top(x, y, stressed)
+        if top is None:
+            return
+        if self.rise_clearance > 0.0 and top + self.rise_clearance > self.height:
+            self.height = min(top + self.rise_clearance, self.max_height)
+        if top >= self.height - self.h:  # the stressed material lies within one row h of the inlet
             self.choke(t)
 
     def choke(self, t: float) -> None:

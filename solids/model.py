@@ -147,19 +147,25 @@ class SolidsModel:
             f"asks for a step of {h:.3g} s; likely cause: compaction concentrated on a few particles "
             "(coarser dx, more particles per cell, or the critical-state model)")
 
+    def stressed_particles(self):
+        """Which particles were in a cell that carried stress at the last step (bool per particle),
+        or None before the first step with particles (and after a restart from a file without it)."""
+        st = getattr(self, "particle_stressed", None)
+        return st if st is not None and st.shape == (self.particles.count,) else None
+
     def _compaction_dt(self) -> float:
         P, nu_max = self.particles, self.material.nu_max
         if not P.count:
             return math.inf
         div = self.particle_divergence
         m = div < 0
-        stressed = getattr(self, "particle_stressed", None)
-        if stressed is not None and stressed.shape == div.shape:
+        stressed = self.stressed_particles()
+        if stressed is not None:
             m &= stressed | (P.nu < self.material.nu_min)
         if not m.any():
             return math.inf
         nu_ref = P.nu[m]
-        if stressed is not None and stressed.shape == div.shape:
+        if stressed is not None:
             # a stressed particle packs no further than its cell's mean packing (solids/compaction.py)
             g = self.grid
             ic, jc = g.cell_of(P.x[m], P.y[m])
@@ -192,8 +198,8 @@ class SolidsModel:
                 self.time += dt
                 self.step_count += 1
                 if self.feed is not None:
-                    st = getattr(self, "particle_stressed", None)
-                    if st is not None and st.shape == self.particles.x.shape:  # a rising or choked inlet
+                    st = self.stressed_particles()
+                    if st is not None:  # a rising or choked inlet
                         self.feed.follow(self.particles.x, self.particles.y, st, self.time)
                     self._add_particles(self.feed.insert(self.time))
                 return

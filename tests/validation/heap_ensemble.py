@@ -37,7 +37,7 @@ from cases.runner import run_case  # noqa: E402
 from cases.figure_files import save_figure  # noqa: E402
 
 BAND = 3.0  # deg
-REST_SPEED, REST_WITHIN = 1e-3, 1.0  # m/s, s after the feed stops
+REST_SPEED, REST_WITHIN = heap.REST_SPEED, 1.0  # m/s, s after the feed stops
 
 
 def one_pour(phi, outputs, dx, extra, out):

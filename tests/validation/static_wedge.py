@@ -34,7 +34,7 @@ from cases import heap  # noqa: E402
 from cases.runner import run_case  # noqa: E402
 from cases.figure_files import save_figure  # noqa: E402
 
-REST_SPEED = 1e-3  # m/s
+REST_SPEED = heap.REST_SPEED  # m/s
 
 
 def one_wedge(beta, phi, dx, extra, out):
