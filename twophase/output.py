@@ -271,10 +271,17 @@ class Output:
 
 
 def complete_checkpoints(f: h5py.File) -> list[int]:
-    """Indices of the checkpoints whose writing finished, in order."""
+    """Indices of the checkpoints whose writing finished, in order. A checkpoint that a killed run
+    left half-written may not even open (h5py gives None for it): it is not complete."""
     if "checkpoints" not in f:
         return []
-    return sorted(int(k) for k, g in f["checkpoints"].items() if g.attrs.get("complete", False))
+    cps = f["checkpoints"]
+    done = []
+    for k in cps:
+        g = cps.get(k)
+        if isinstance(g, h5py.Group) and g.attrs.get("complete", False):
+            done.append(int(k))
+    return sorted(done)
 
 
 def read_checkpoint(f: h5py.File, index: int) -> Checkpoint:
