@@ -86,9 +86,20 @@ What keeps it from the target:
   creeping at 5e-3 to 2e-2 m/s at 19.2 deg.
   At dx 0.025 the heaps slump on (17.4 / 25.8 / 30.5 deg after 3 s). What still moves is the
   edge of the stressed region (traced in a static wedge, n = 1.03): its outermost loaded cell has
-  a stress-free neighbour, so a vertical free side, and one stress per cell cannot hold that
-  (sigma_xx = 0 with sigma_yy < 0 is outside any cohesionless envelope); it yields a little every
-  step, a leak that shrinks with dx;
+  a stress-free neighbour, so a vertical free side, and it cannot hold that (sigma_xx = 0 with
+  sigma_yy < 0 is outside any cohesionless envelope); it yields a little every step, a leak that
+  shrinks with dx. The neighbour is stress-free because its averaged strain rates read faces
+  beyond the surface; loaded_edge (below) takes those averages over the loaded points only;
+- loaded_edge (off by default): the wedges stand still (20 / 28 deg at phi = 30, n = 1.03:
+  4.0e-10 / 8.4e-11 m/s after 1 s against 4.8e-3 / 9.0e-3; 40 deg still slumps, to 26.8 deg), and
+  the pours come to rest far more often, but their slopes move. Default pour, dx 0.025, six pours:
+  16.8 / 31.5 / 34.9 deg (sd 2.0 / 2.1 / 3.3), at rest within 1 s 6 / 6 / 5 of 6, in the band and
+  at rest 2 / 5 / 1 (without it 5 / 1 / 3); at dx 0.0125 (three pours) 12.7 / 23.4 / 32.1 deg, at
+  rest 3 / 3 / 2: the stream's load still flattens it. Gentle pour, three pours: 17.0 / 30.4 /
+  38.4 deg at dx 0.025 (at rest 2 / 2 / 3 of 3) and 18.3 / 28.2 / 35.2 at dx 0.0125 (1 / 1 / 3).
+  A loose wedge (nu0 0.405, phi = 30) at 16 deg creeps more with it (7.6e-3 m/s against 2.7e-5:
+  a light face over a stress-free floor cell that no loaded point reads falls freely), at 24 deg
+  less (7e-13 against 1.5e-5). tests/test_loaded_edge.py;
 - not converged at the finest grid: phi = 30 and 40 stand 2.7 and 3.4 deg lower at dx 0.00625
   than at 0.0125, out of the band;
 - the slope is set by the deposit's strength, not by phi alone: at dx 0.025 deposit_packing 0.41 /
@@ -154,6 +165,9 @@ SETTINGS = (
     Setting("deposit_packing", 0.0, "", "packing at which landed stress-free material starts to carry stress "
             "(solids/continuity.py): 0 for the mid packing (nu_min + nu_max)/2, else nu_min < deposit_packing < nu_max",
             lo=0.0, hi=1.0, hi_open=True),
+    Setting("loaded_edge", False, "", "at the heap's surface the averaged strain rates come from the stress-carrying "
+            "neighbours only and a node's packing from its densest cell (solids/strain_rate_operator.py); measured: a "
+            "20 deg wedge at phi = 30 is at rest to 4e-10 m/s with it, creeps at 4.8e-3 m/s without"),
     Setting("floor_friction", 30.0, "deg", "floor friction angle (floor = friction)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("dx", 0.025, "m", "grid spacing", lo=0.005, hi=0.1),
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),
@@ -237,7 +251,8 @@ def build(settings: dict):
     model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], feed=feed, cap_at_cell_packing=s["cap_at_cell_packing"],
                         spacing_tolerance=spacing_tolerance(s), hold_at_no_slip=s["hold_at_floor"],
                         dilate_to_critical_state=s["dilate_to_critical_state"],
-                        deposit_packing=s["deposit_packing"] or None, particles=particles)
+                        deposit_packing=s["deposit_packing"] or None, loaded_edge=s["loaded_edge"],
+                        particles=particles)
     model.case_settings = dict(s)
     return scene, model
 

@@ -4,7 +4,7 @@
     2. gravity                u* = u_old + dt g on every face that carries mass
     3. walls                  prescribed face velocities (walls, pistons), ghost rules, friction
     4. frictional momentum    the implicit rigid-plastic step (solids/momentum_solve.py), with the
-                              yield set from p_c(nu) of report eq. 5
+                              yield set from p_c(nu) of report eq. 5 at cells and nodes
     5. grid -> particles      velocity and APIC gradient; x_p += dt v_p; nu_p *= exp(-dt div v_p)
     6. walls again            particles that crossed an opening leave (solids/outflow.py), the
                               others are put back inside walls and pistons
@@ -59,12 +59,17 @@ class SolidsModel:
     of its cell's pressure (solids/continuity.py); off (default), at most to nu_min.
     deposit_packing: the packing to which stress-free material compacts at most (solids/continuity.py;
     None: the mid packing (nu_min + nu_max)/2), strictly between nu_min and nu_max.
+    loaded_edge: at the material's edge the averaged strain rates are taken over the stress-carrying
+    neighbours only and a node's packing is that of its densest cell (solids/strain_rate_operator.py);
+    off: a point carries stress only where every face it reads is solved for, and a node's packing
+    is the mean of its cells.
     """
 
     def __init__(self, scene, penalty=10.0, tol=1e-5, max_iterations=400, particles: Particles | None = None,
                  feed=None, cap_at_cell_packing=False, spacing_tolerance=None, anderson=0, hold_at_no_slip=False,
-                 dilate_to_critical_state=False, deposit_packing=None):
+                 dilate_to_critical_state=False, deposit_packing=None, loaded_edge=False):
         self.scene = scene
+        self.loaded_edge = loaded_edge
         if deposit_packing is not None and not scene.solids.nu_min < deposit_packing < scene.solids.nu_max:
             raise InputError(f"deposit_packing = {deposit_packing} must lie between nu_min = {scene.solids.nu_min} "
                              f"and nu_max = {scene.solids.nu_max} (exclusive)")
@@ -99,7 +104,8 @@ class SolidsModel:
         self.op = StrainRateOperator(g.nx, g.ny, g.dx, self.signs["left"], self.signs["right"],
                                      self.signs["bottom"], self.signs["top"])
         self.solver = PlasticMomentumSolver(self.op, model_constants(self.material), tol=tol,
-                                            max_iterations=max_iterations, anderson=anderson)
+                                            max_iterations=max_iterations, anderson=anderson,
+                                            loaded_edge=loaded_edge)
         self.offsets = {s: 0.0 for s in SIDES}
         self.last = {}
         self.wall_force = {s: (0.0, 0.0) for s in SIDES}
@@ -239,7 +245,9 @@ class SolidsModel:
         friction = WallFriction(*fr) if len(fr[0]) else None
         # stage 4: the rigid-plastic momentum solve
         nu_c = self.nu.ravel()
-        nu_n = op.cell_to_node @ nu_c
+        # a node's packing: the mean of its cells; with loaded_edge the densest of them, so that a node
+        # on the material's edge has the packing of the material, not a mean with the empty cells
+        nu_n = op.max_to_nodes(nu_c) if self.loaded_edge else op.cell_to_node @ nu_c
         nu_pts = np.concatenate([nu_c, nu_n])
         p_c, slope = critical_pressure_cells(nu_pts, mat)
         kappa = dt * nu_pts * slope  # compaction stiffness of p_c(nu^{n+1}) (Pa s), critical-state model

@@ -186,10 +186,12 @@ class PlasticMomentumSolver:
     tol: relative tolerance on the velocity change per iteration and on |B u + e0 - gamma|
     max_iterations: cap per step (the result of the last iterate is used, flagged unconverged)
     relaxation: over-relaxation alpha in [1, 2) of the splitting (1 is plain ALG2)
+    loaded_edge: which points carry stress at the material's edge (solids/strain_rate_operator.py)
     """
 
-    def __init__(self, op, constants, tol=1e-5, max_iterations=400, relaxation=1.6, anderson=0):
+    def __init__(self, op, constants, tol=1e-5, max_iterations=400, relaxation=1.6, anderson=0, loaded_edge=False):
         self.op = op
+        self.loaded_edge = loaded_edge  # the edge rule of solids/strain_rate_operator.py
         self.anderson = anderson  # depth m of the Anderson acceleration (0: plain ALG2)
         self.relaxation = relaxation
         self.r_factor = 1.0  # multiplier on the caller's r found by residual balancing
@@ -201,6 +203,7 @@ class PlasticMomentumSolver:
         self.b_env = np.full(op.n_points, -1.0)  # warm start of the projections (yield_set.project_pq_warm)
         self.lam_wall = np.zeros(0)
         self.gamma_wall = np.zeros(0)
+        self.B = op.B  # the operator of the last step (StrainRateOperator.at_material)
 
     def solve(self, mass, u_star, fixed, u_fixed, p_c_points, e0, dt, r, friction: WallFriction | None = None,
               velocity_scale=1.0, mass_floor=0.0, kappa_points=None):
@@ -213,13 +216,18 @@ class PlasticMomentumSolver:
         Returns (u over all faces, SolveStats, mask of the faces solved for)."""
         op = self.op
         kappa = np.zeros(op.n_points) if kappa_points is None else np.ascontiguousarray(kappa_points, dtype=np.float64)
-        B = op.B
         m_tiny = 1e-12 * max(float(mass.max()), 1e-300)
         free = (~fixed) & (mass > max(m_tiny, mass_floor))
-        # points are active when they carry stress and every face they read is known
+        # points are active when they carry stress and the faces they read are known (by default all of
+        # them; with loaded_edge their own rows', the averages taken over loaded neighbours only)
         unknown_cols = ((~fixed) & ~free).astype(np.float64)
-        touches_unknown = (op.B_abs @ unknown_cols).reshape(3, op.n_points).max(axis=0) > 0
-        active = (p_c_points > 0.0) & ~touches_unknown
+        if self.loaded_edge:
+            B, e0, complete = op.at_material(unknown_cols, p_c_points > 0.0, e0)
+        else:  # every face a point reads, through its averages too, must be known
+            B = op.B
+            complete = (op.B_abs @ unknown_cols).reshape(3, op.n_points).max(axis=0) == 0
+        self.B = B  # this step's operator, for reaction()
+        active = (p_c_points > 0.0) & complete
         rows_active = np.tile(active, 3)
         idx = np.flatnonzero(free)
         Ba = B[rows_active][:, idx].tocsc()
@@ -343,4 +351,4 @@ class PlasticMomentumSolver:
         Non-zero (beyond round-off) only where the velocity was prescribed."""
         op = self.op
         lam_rows = op.to_rows(self.lam[:, [0, 1, 3]])
-        return mass * (u - u_star) / dt + op.B.T @ (op.row_weight * lam_rows)
+        return mass * (u - u_star) / dt + self.B.T @ (op.row_weight * lam_rows)

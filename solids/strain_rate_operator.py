@@ -19,6 +19,20 @@ therefore affine, eps = B u + e0(t), with e0 carrying the wall velocities.
 
 Velocities are one vector: u faces (nx+1, ny) flattened C-order, then v faces (nx, ny+1).
 Rows: component-major blocks [xx at points, yy at points, xy at points], points = cells then nodes.
+
+Which points carry stress at the edge of the material (a free surface, an opening) follows one of
+two rules. By default a point carries stress only if every face its rows read, averaged ones
+included, is solved for (``B_abs``): the stressed region ends a layer of points inside the surface.
+With the loaded-edge rule (SolidsModel(loaded_edge=True)) the averages are taken only over the
+sub-points that carry stress (:meth:`StrainRateOperator.at_material`): a node beside empty cells
+takes its normal rates from the loaded cells it touches, a cell its shear rate from its loaded
+corners. Averaging over a sub-point that carries nothing couples the point to faces that no stress
+holds (the light faces beyond the surface), so the point had to stay stress-free or push them away,
+and the outermost loaded cells of a heap or wedge had a free vertical side that no cohesionless
+yield set can hold (sigma_xx = 0 under its own weight): they yielded at every step, the creep of a
+wedge at rest (4.8e-3 m/s at beta = 20 < phi = 30, dx 0.025; with this rule 4e-10 m/s, measured by
+tests/validation/static_wedge.py --set loaded_edge=1). Away from the edge, where every sub-point
+carries stress, the two rules are the same operator.
 """
 from __future__ import annotations
 
@@ -56,6 +70,15 @@ def _avg_to_faces(n):
     E[0, 0] = 1.0
     E[n, n - 1] = 1.0
     return E.tocsr()
+
+
+def _mean_over(A, keep):
+    """The averaging matrix A restricted to the columns in keep, each row renormalised to sum 1;
+    and which rows kept any column."""
+    A = (A @ sp.diags(keep.astype(np.float64))).tocsr()
+    total = np.asarray(A.sum(axis=1)).ravel()
+    has = total > 0
+    return (sp.diags(np.where(has, 1.0 / np.where(has, total, 1.0), 0.0)) @ A).tocsr(), has
 
 
 @dataclass
@@ -97,9 +120,12 @@ class StrainRateOperator:
         exx_n = Acn @ exx_c
         eyy_n = Acn @ eyy_c
         self.B = sp.vstack([exx_c, exx_n, eyy_c, eyy_n, exy_c, exy_n]).tocsr()
-        self.B_abs = abs(self.B)  # which faces each row reads (the solver's active-point test)
+        self.B_abs = abs(self.B)  # which faces each row reads (the solver's full-stencil test)
         self.cell_to_node = Acn.tocsr()
         self.node_to_cell = Anc.tocsr()
+        # the rows each point evaluates directly, and which faces they read (at_material)
+        self._direct = (exx_c.tocsr(), eyy_c.tocsr(), exy_n.tocsr())
+        self._direct_reads = tuple(abs(m) for m in self._direct)
         # quadrature weights of the points (m^2 per unit depth), the mean of the two rules
         wn = np.full((nx + 1, ny + 1), 0.5 * dx * dx)
         wn[0, :] *= 0.5
@@ -110,6 +136,38 @@ class StrainRateOperator:
         # Frobenius weight per row: the shear component counts twice in sigma : eps
         w = self.point_weight
         self.row_weight = np.concatenate([w, w, 2.0 * w])
+
+    def at_material(self, unknown, carrying, e0):
+        """B and e0 for this step's material, and which points have a complete tensor.
+
+        unknown: 1.0 per face whose velocity the solve does not know (the light fringe beyond a
+        free surface), else 0.0; carrying: bool per point, whether it may carry stress (p_c > 0).
+        A cell's normal rates (a node's shear rate) are its own differences, valid where they read
+        no unknown face. A node's normal rates are the mean over the adjacent cells that are valid
+        and carrying, a cell's shear rate the mean over its valid, carrying corners (module
+        docstring); with none, the average is empty. Returns (B, e0, complete): complete is True
+        where the point's own rows are valid and both of its averages are non-empty."""
+        exx_c, eyy_c, exy_n = self._direct
+        nc = self.n_cells
+        cell_ok = ((self._direct_reads[0] @ unknown) == 0) & ((self._direct_reads[1] @ unknown) == 0)
+        node_ok = (self._direct_reads[2] @ unknown) == 0
+        to_nodes, node_has = _mean_over(self.cell_to_node, cell_ok & carrying[:nc])
+        to_cells, cell_has = _mean_over(self.node_to_cell, node_ok & carrying[nc:])
+        exx_n = to_nodes @ exx_c
+        eyy_n = to_nodes @ eyy_c
+        exy_c = to_cells @ exy_n
+        B = sp.vstack([exx_c, exx_n, eyy_c, eyy_n, exy_c, exy_n]).tocsr()
+        e0 = e0.copy()
+        xy = e0[2 * self.n_points:]  # the wall term lives in the shear rows only
+        xy[:nc] = to_cells @ xy[nc:]
+        complete = np.concatenate([cell_ok & cell_has, node_ok & node_has])
+        return B, e0, complete
+
+    def max_to_nodes(self, cell_values):
+        """Per node, the largest value of the (up to four) cells that share it."""
+        a = np.full((self.nx + 2, self.ny + 2), -np.inf)
+        a[1:-1, 1:-1] = np.asarray(cell_values).reshape(self.nx, self.ny)
+        return np.maximum(np.maximum(a[:-1, :-1], a[1:, :-1]), np.maximum(a[:-1, 1:], a[1:, 1:])).ravel()
 
     def wall_term(self, U_left, U_right, U_bottom, U_top):
         """e0: the strain-rate rows that the tangential wall velocities contribute (1/s)."""
