@@ -99,7 +99,8 @@ What keeps it from the target:
   38.4 deg at dx 0.025 (at rest 2 / 2 / 3 of 3) and 18.3 / 28.2 / 35.2 at dx 0.0125 (1 / 1 / 3).
   A loose wedge (nu0 0.405, phi = 30) at 16 deg creeps more with it (7.6e-3 m/s against 2.7e-5:
   a light face over a stress-free floor cell that no loaded point reads falls freely), at 24 deg
-  less (7e-13 against 1.5e-5). tests/test_loaded_edge.py;
+  less (7e-13 against 1.5e-5). ALG2 then takes about twice the iterations (a phi = 30 pour at
+  dx 0.025: 75 against 36 per step, 5.2 against 1.7 s). tests/test_loaded_edge.py;
 - not converged at the finest grid: phi = 30 and 40 stand 2.7 and 3.4 deg lower at dx 0.00625
   than at 0.0125, out of the band;
 - the slope is set by the deposit's strength, not by phi alone: at dx 0.025 deposit_packing 0.41 /
