@@ -168,7 +168,8 @@ SETTINGS = (
             lo=0.0, hi=1.0, hi_open=True),
     Setting("loaded_edge", False, "", "at the heap's surface the averaged strain rates come from the stress-carrying "
             "neighbours only and a node's packing from its densest cell (solids/strain_rate_operator.py); measured: a "
-            "20 deg wedge at phi = 30 is at rest to 4e-10 m/s with it, creeps at 4.8e-3 m/s without"),
+            "20 deg wedge at phi = 30, n = 1.03, dx 0.025 is at rest to 4e-10 m/s with it, creeps at 4.8e-3 m/s without; "
+            "off by default: it moves the default pour's slopes, see the module docstring"),
     Setting("floor_friction", 30.0, "deg", "floor friction angle (floor = friction)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("dx", 0.025, "m", "grid spacing", lo=0.005, hi=0.1),
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),
