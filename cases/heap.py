@@ -94,8 +94,10 @@ What keeps it from the target:
   4.0e-10 / 8.4e-11 m/s after 1 s against 4.8e-3 / 9.0e-3; 40 deg still slumps, to 26.8 deg), and
   the pours come to rest far more often, but their slopes move. Default pour, dx 0.025, six pours:
   16.8 / 31.5 / 34.9 deg (sd 2.0 / 2.1 / 3.3), at rest within 1 s 6 / 6 / 5 of 6, in the band and
-  at rest 2 / 5 / 1 (without it 5 / 1 / 3); at dx 0.0125 (three pours) 12.7 / 23.4 / 32.1 deg, at
-  rest 3 / 3 / 2: the stream's load still flattens it. Gentle pour, three pours: 17.0 / 30.4 /
+  at rest 2 / 5 / 1 (without it 5 / 1 / 3); at cfl 0.25 20.8 / 32.5 / 39.8 (at rest 6 / 5 / 5,
+  both 5 / 2 / 2), at cfl 0.125 22.6 / 39.3 / 28.4 (sd up to 10.7, at rest 6 / 3 / 0): not
+  converged in the step. At dx 0.0125 (three pours) 12.7 / 23.4 / 32.1 deg, at rest 3 / 3 / 2:
+  the stream's load still flattens it. Gentle pour, three pours: 17.0 / 30.4 /
   38.4 deg at dx 0.025 (at rest 2 / 2 / 3 of 3) and 18.3 / 28.2 / 35.2 at dx 0.0125 (1 / 1 / 3).
   A loose wedge (nu0 0.405, phi = 30) at 16 deg creeps more with it (7.6e-3 m/s against 2.7e-5:
   a light face over a stress-free floor cell that no loaded point reads falls freely), at 24 deg
