@@ -364,6 +364,12 @@ def rest_time(result, threshold=None) -> float:
     return float(t[k]) if k < len(t) else math.nan
 
 
+def at_rest_within(result, seconds=1.0) -> bool:
+    """The issue's rest criterion for a pour: max_speed below REST_SPEED from some output no later
+    than ``seconds`` after the feed stopped (feed_stop_time) to the end of the run."""
+    return bool(rest_time(result) <= feed_stop_time(result) + seconds + 1e-9)
+
+
 def plot(result, out_dir) -> list[Path]:
     from cases import heap_figures
     return heap_figures.figures(result, Path(out_dir))

@@ -69,7 +69,6 @@ class SolidsModel:
                  feed=None, cap_at_cell_packing=False, spacing_tolerance=None, anderson=0, hold_at_no_slip=False,
                  dilate_to_critical_state=False, deposit_packing=None, loaded_edge=False):
         self.scene = scene
-        self.loaded_edge = loaded_edge
         if deposit_packing is not None and not scene.solids.nu_min < deposit_packing < scene.solids.nu_max:
             raise InputError(f"deposit_packing = {deposit_packing} must lie between nu_min = {scene.solids.nu_min} "
                              f"and nu_max = {scene.solids.nu_max} (exclusive)")
@@ -247,7 +246,7 @@ class SolidsModel:
         nu_c = self.nu.ravel()
         # a node's packing: the mean of its cells; with loaded_edge the densest of them, so that a node
         # on the material's edge has the packing of the material, not a mean with the empty cells
-        nu_n = op.max_to_nodes(nu_c) if self.loaded_edge else op.cell_to_node @ nu_c
+        nu_n = op.max_to_nodes(nu_c) if self.solver.loaded_edge else op.cell_to_node @ nu_c
         nu_pts = np.concatenate([nu_c, nu_n])
         p_c, slope = critical_pressure_cells(nu_pts, mat)
         kappa = dt * nu_pts * slope  # compaction stiffness of p_c(nu^{n+1}) (Pa s), critical-state model

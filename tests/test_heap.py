@@ -11,14 +11,9 @@ from cases.settings import resolve
 from solids.feed import Feed
 from twophase.errors import InputError
 
+from heap_runs import COARSE_DX, pours, wedge
+
 RHO, G = 3000.0, 9.81
-# The coarsest grid on which the pour forms a heap that comes to rest: at dx = 0.04 m it measured
-# 17.8 or 24.7 deg (11 or 30 outputs, a fixed inlet) and still moved at > 1e-3 m/s; at dx = 0.03125 m
-# no flank could be fitted. At dx = 0.025 m with the case's defaults (the rising inlet, the floor
-# holding stress-free grains, dilation ending at the critical state), 11 outputs: phi = 20 16.6 deg,
-# at rest 0.80 s after the feed stops; phi = 30 35.5 deg and still moving at 2.1e-2 m/s 1 s after it
-# (the output times move the CFL steps, and the last avalanche with them).
-COARSE_DX = 0.025  # m
 SLOPE_BAND = 5.0  # deg
 
 
@@ -199,12 +194,7 @@ def test_toe_of_a_phi_20_pour_stops_only_when_the_floor_holds_loose_grains(tmp_p
     9.9e-4 m/s; not held, 1.9e-2 / 5.2e-3 / 1.8e-2 / 9.4e-5 / 2.6e-2 / 2.3e-2 m/s. The rule cuts the
     creep but it is not what stops every toe: dense particles in the flank's part-filled surface cells
     are stress-free too (solids/model.py FULL_CELL_FILL) and can slide over the stressed heap below."""
-    at_rest = {True: 0, False: 0}
-    for hold in (True, False):
-        for k in (11, 20, 25, 30, 35, 40):
-            res = run_case(heap, {"dx": COARSE_DX, "phi": 20, "outputs": k, "hold_at_floor": hold},
-                           out=tmp_path / f"{hold}{k}", progress=False, plot=False)
-            at_rest[hold] += heap.rest_time(res) <= heap.feed_stop_time(res) + 1.0 + 1e-9
+    at_rest = {hold: pours(tmp_path / str(hold), 20.0, hold_at_floor=hold)[1] for hold in (True, False)}
     assert at_rest[True] == 6 and at_rest[False] <= 1
 
 
@@ -221,23 +211,13 @@ def test_mean_slope_of_six_pours_is_within_3_deg_of_phi(phi, tmp_path):
     5 of 6 at phi = 40; phi = 30 is not asserted (that part of the issue is not met: its pours end
     in late avalanches, 9.5e-3 to 4.9e-2 m/s). Not converged in the time step: at cfl 0.125 the
     same pours hardly ever come to rest (tests/validation/heap_ensemble.py --set cfl=0.125)."""
-    slopes, at_rest = [], 0
-    for k in (11, 20, 25, 30, 35, 40):
-        res = run_case(heap, {"dx": COARSE_DX, "phi": phi, "outputs": k}, out=tmp_path / str(k),
-                       progress=False, plot=False)
-        slopes.append(res.series["slope_angle"][-1])
-        at_rest += heap.rest_time(res) <= heap.feed_stop_time(res) + 1.0 + 1e-9
+    slopes, at_rest = pours(tmp_path, phi)
     assert abs(np.mean(slopes) - phi) <= 3.0
     if phi != 30.0:
         assert at_rest >= 5
 
 
 # --- the pre-formed wedge: slope stability without the avalanches of a pour -------------------------
-def wedge(tmp_path, **kw):
-    settings = {"mode": "wedge", "dx": COARSE_DX, "outputs": 10, **kw}
-    return run_case(heap, settings, out=tmp_path, progress=False, plot=False)
-
-
 def test_wedge_mode_seeds_the_triangle_at_rest(tmp_path):
     """The wedge is the lattice triangle of its slope and half base, at nu0, with its mass kept."""
     res = wedge(tmp_path, phi=20, wedge_slope=16.0, settle_time=0.2)

@@ -4,13 +4,9 @@ node's packing from its densest cell. Inside the material it is the default oper
 surface it lets the outermost loaded cells be held by the shear of the nodes beside them, so that a
 slope below phi stands still instead of creeping at its edge."""
 import numpy as np
-import pytest
 
-from cases import heap
-from cases.runner import run_case
+from heap_runs import pours, wedge
 from solids.strain_rate_operator import StrainRateOperator
-
-COARSE_DX = 0.025  # m, as in tests/test_heap.py
 
 
 def test_inside_the_material_the_rule_is_the_default_operator():
@@ -40,9 +36,9 @@ def test_max_to_nodes_takes_the_densest_adjacent_cell():
     assert n[0, 0] == n[1, 1] == n[0, 1] == 0.5 and n[2, 0] == 0.3 and n[3, 2] == 0.6 and n[1, 2] == 0.0
 
 
-def wedge(tmp_path, **kw):
-    settings = {"mode": "wedge", "dx": COARSE_DX, "outputs": 10, "phi": 30.0, "n": 1.03, **kw}
-    return run_case(heap, settings, out=tmp_path, progress=False, plot=False).series
+def mohr_coulomb_wedge(tmp_path, **kw):
+    """A wedge at phi = 30 with n = 1.03 (the envelope is Mohr-Coulomb's to 3 %); its series."""
+    return wedge(tmp_path, phi=30.0, n=1.03, **kw).series
 
 
 def test_wedge_below_phi_is_at_rest_to_round_off_with_the_rule_and_creeps_without(tmp_path):
@@ -51,8 +47,8 @@ def test_wedge_below_phi_is_at_rest_to_round_off_with_the_rule_and_creeps_withou
     its own weight, and yields every step: measured 4.8e-3 m/s after 1 s at dx 0.025. With it:
     4.0e-10 m/s, at rest (< 1e-3 m/s) from 0.13 s. The slope is 20.59 deg against 19.63 at the
     start: the stress-free surface grains settle in the first 0.1 s (7e-2 m/s), then nothing moves."""
-    held = wedge(tmp_path / "rule", wedge_slope=20.0, loaded_edge=True)
-    creeping = wedge(tmp_path / "default", wedge_slope=20.0)
+    held = mohr_coulomb_wedge(tmp_path / "rule", wedge_slope=20.0, loaded_edge=True)
+    creeping = mohr_coulomb_wedge(tmp_path / "default", wedge_slope=20.0)
     assert held["max_speed"][-1] < 1e-8
     assert creeping["max_speed"][-1] > 1e-3
     assert abs(held["slope_angle"][-1] - 20.0) < 1.0
@@ -61,7 +57,7 @@ def test_wedge_below_phi_is_at_rest_to_round_off_with_the_rule_and_creeps_withou
 def test_wedge_above_phi_still_slumps_with_the_rule(tmp_path):
     """The rule holds what the yield set can hold and no more: a 40 deg wedge at phi = 30 fails.
     Measured at dx 0.025: 26.8 deg after 1 s, still moving at 0.27 m/s."""
-    s = wedge(tmp_path, wedge_slope=40.0, loaded_edge=True)
+    s = mohr_coulomb_wedge(tmp_path, wedge_slope=40.0, loaded_edge=True)
     assert s["max_speed"].max() > 0.1
     assert s["slope_angle"][-1] < 30.0
 
@@ -71,11 +67,6 @@ def test_six_phi_30_pours_come_to_rest_with_the_rule(tmp_path):
     11-40): without the rule 3 of 6 are at rest within 1 s of the feed stopping (mean slope 31.4 deg);
     with it 6 of 6 (mean 31.5 deg, sd 2.1; 5 of 6 within 3 deg of phi). Measured with it at phi = 20
     and 40 (not asserted): 16.8 and 34.9 deg, at rest 6 and 5 of 6; the band is missed there."""
-    slopes, at_rest = [], 0
-    for k in (11, 20, 25, 30, 35, 40):
-        res = run_case(heap, {"dx": COARSE_DX, "phi": 30.0, "outputs": k, "loaded_edge": True},
-                       out=tmp_path / str(k), progress=False, plot=False)
-        slopes.append(res.series["slope_angle"][-1])
-        at_rest += heap.rest_time(res) <= heap.feed_stop_time(res) + 1.0 + 1e-9
+    slopes, at_rest = pours(tmp_path, 30.0, loaded_edge=True)
     assert at_rest == 6
     assert abs(np.mean(slopes) - 30.0) <= 3.0

@@ -52,7 +52,7 @@ def one_pour(phi, outputs, dx, extra, out):
     return {"phi": phi, "outputs": outputs, "slope": float(ser["slope_angle"][-1]), "min_clearance_cells": clear,
             "feed_stop": stop, "fed_mass": float(ser["fed_mass"][-1]),
             "max_speed": float(ser["max_speed"][-1]), "rest_after_stop": after,
-            "at_rest": bool(after <= REST_WITHIN + 1e-9), "wall_s": time.perf_counter() - t0}
+            "at_rest": heap.at_rest_within(res, REST_WITHIN), "wall_s": time.perf_counter() - t0}
 
 
 def summary(rows, phi):
