@@ -5,18 +5,12 @@ centred on the domain, delivers feed_rate (kg/s per m) downward at feed_speed fr
 feed_time; the material falls, lands and builds a heap; the run lasts feed_time + settle_time.
 Particles are created only by the feed: the domain starts empty. By default the inlet rises with
 the heap, feed_clearance (0.05 m) above the stressed material under it, as a funnel lifted while
-the cone grows, so the stream never falls much more than that onto the apex. With feed_clearance
-= 0 the inlet stays at feed_height, and a heap that grows up to it chokes the feed, which then
-stops early (solids/feed.py; the series feed_stop says when), as in a fixed-funnel test.
-
-Why the inlet rises (measured, tests/validation/heap_ensemble.py, 12 pours per phi at dx 0.025):
-with the earlier fixed inlet at 0.15 m under a 0.25 m roof, the phi = 30 and 40 heaps grew up to
-the inlet (their stressed tops within a cell of it, 0.15-0.19 m) and the feed went on inserting its rows inside the heap; their mean
-slopes 31.1 / 38.2 deg depended on that. Choking the feed instead gives 18.6 / 26.5 / 33.0 deg for
-phi = 20 / 30 / 40, a free fall from 0.3 m 21.7 / 28.6 / 31.4 deg (the stream lands faster and
-spreads the heap), and the rising inlet 18.7 / 30.6 / 39.6 deg, at rest within 1 s of the feed
-stopping in 8 / 9 / 9 of 12 pours. None of these is converged in the time step: at cfl 0.125 the
-rising-inlet pours give 21.3 / 31.2 / 33.3 deg and almost none comes to rest.
+the cone grows, so the stream never falls much more than that onto the apex (a fixed inlet that
+the heap reached went on inserting rows inside the heap, and the slope then measured the inlet
+height). With feed_clearance = 0 the inlet stays at feed_height, and a heap that grows up to it
+chokes the feed, which then stops early (the series feed_stop says when), as in a fixed-funnel test.
+GENTLE_POUR pours the same mass slowly and deposits it near the critical state of the heap's
+pressure: its slope depends far less on dx and on the step.
 
 mode = collapse: a rectangular column column_width x column_height (aspect ratio a = height /
 width) at nu0 stands against the left wall (free-slip: the symmetry plane of a column of twice the
@@ -26,106 +20,48 @@ run lasts settle_time.
 
 mode = wedge: a heap already formed, a symmetric triangle of slope wedge_slope and half base
 wedge_half_base centred on the floor, at nu0 and at rest, is released at t = 0 and the run lasts
-settle_time. It tests slope stability directly, without the avalanches that build a poured heap:
-a cohesionless Mohr-Coulomb slope is statically admissible for beta < phi (factor of safety
-tan phi / tan beta, targets.md "Heaps"), so a wedge below phi should stay at rest and keep its
-slope, and one above phi should slump (tests/validation/static_wedge.py sweeps beta).
+settle_time. It tests slope stability without the avalanches that build a poured heap
+(tests/validation/static_wedge.py sweeps the slope).
+
+What a heap should do (targets.md, "Heaps"): a cohesionless Mohr-Coulomb slope is stable up to
+beta = phi (factor of safety tan phi / tan beta), so a heap formed slowly stands at its friction
+angle and then stays at rest; the issue asks for phi +- 3 deg and rest (max speed below
+REST_SPEED) within 1 s of the feed stopping (at_rest_within). **That is not met**: what has been
+measured, protocol by protocol and grid by grid, and why, is in tests/validation/heap.md. In short:
+- a pour's slope is chaotic in its last avalanche, so it is measured over pours per phi
+  (tests/validation/heap_ensemble.py); the default pour is near phi on average at dx 0.025 but
+  its phi = 30 pours often end in late avalanches, and it is converged neither in the step nor in
+  dx (the stream's load on the apex spreads the heap on finer grids);
+- the slope depends on the stress scale and on the deposit's packing: below p_c the n = 5 envelope
+  is stronger than Mohr-Coulomb (report eq. 7), above it weaker, so phi comes out only where the
+  heap is near the critical state (heap_stress_scale.py);
+- the outermost stressed cell of a slope has a free vertical side, which no cohesionless yield set
+  holds, so slopes below phi creep at their edge, a leak that shrinks with dx; loaded_edge removes
+  it on a wedge but moves the pours' slopes.
 
 The floor is rough, no-slip or Coulomb friction of angle floor_friction: on a frictionless floor
 no heap can stand (its base slides out). With hold_at_floor (default) stress-free grains touching
 the no-slip floor stick to it (solids/walls.py); without it the thin, stress-free toe of a pour
-glides outwards. The side walls and the top are free-slip.
-
-With dilate_to_critical_state (default) sheared material stops dilating at the critical packing
-nu_c(p) of its pressure (solids/continuity.py): an avalanche keeps the stress and the Mohr-Coulomb
-friction of the critical state, where one long step could dilate it to nu_min, stress-free (measured over
-six pours per phi at dx 0.025 with the earlier fixed inlet, tests/validation/heap_ensemble.py: mean
-slopes 18.4 / 31.7 / 38.9 deg for phi = 20 / 30 / 40 with it, 16.3 / 29.5 / 36.6 without).
-
-Landed material carries no stress until it has packed past nu_min; it packs at most to
-deposit_packing (default the mid packing 0.52), which therefore sets the strength p_c of a fresh
-heap. Measured over the same six pours (fixed inlet): mean slopes 11.4 / 14.6 / 14.9 deg at 0.42, 18.2 / 26.5 /
-33.3 at 0.46, 18.8 / 29.3 / 39.1 at 0.50, 18.4 / 31.7 / 38.9 at 0.52 and 17.6 / 31.8 / 40.3 at 0.56:
-from 0.50 up the slope no longer depends on it.
-
-The slope depends on the stress scale: below p_c the n = 5 envelope is stronger than Mohr-Coulomb
-(report eq. 7: up to n times the critical-state strength), so a heap that is small against
-C/(rho_s g) stands steeper than phi (tests/validation/heap_stress_scale.py); a dense pre-formed wedge
-of 32 deg stands at phi = 20 (mode = wedge). A pour gets near phi only where its avalanches have
-dilated to the critical state. That softening, from the peak strength to the critical state, is
-rate-independent, and softening plasticity has no length or time scale of its own: a likely reason
-why the pours depend on dx and on the time step.
-
-What a heap should do (targets.md, "Heaps"): a cohesionless Mohr-Coulomb slope is stable up to
-beta = phi (factor of safety tan phi / tan beta), so a heap formed slowly stands at its friction
-angle and then stays at rest.
-
-Why the default pour flattens on finer grids, and a gentle pour that flattens far less (measured with
-tests/validation/heap_ensemble.py). The default stream lands at about 1.1 m/s: it presses on the
-apex with Q v / w = 40 * 1.1 / 0.1 = 440 Pa, the overburden of 0.036 m of heap (a third of that
-at the base of a 0.1 m heap), on its weakest part. In a finer grid's pour half the heap's mass
-flows outwards during the feed, stressed and mostly below p_c (dx 0.0125, phi = 20, t = 1.2 s:
-18.6 of 22.9 kg/m of moving flank material stressed), on slopes well below phi: the heap spreads
-under the stream's load, as a footing punches into the ground. A gentle pour (GENTLE_POUR:
-feed_rate=10 feed_time=4.8 feed_speed=0.1 feed_clearance=0.03, the same 48 kg/m) presses with
-78 Pa. With it and deposit_packing=0.42 (about the critical packing nu_c(p) of the heap's base
-pressure: grains that arrive one by one come to rest from the surface avalanche
-at the critical state, not at the mid packing), the slope 1 s after the feed stops depends far less
-on dx and on the step (phi = 20 / 30 / 40, mean of three pours; nine at dx 0.0125 cfl 0.5, six at 0.00625):
-
-    dx 0.025,   cfl 0.5 / 0.25 / 0.125:  17.5 / 27.2 / 36.7,  17.9 / 27.3 / 39.6,  18.4 / 28.4 / 40.2
-    dx 0.0125,  cfl 0.5 / 0.25:          18.6 / 29.4 / 37.4 (sd 0.2 / 0.8 / 1.7),  18.1 / 30.1 / 35.7
-    dx 0.00625, cfl 0.5:                 17.8 / 26.7 / 34.0 (sd 0.3 / 1.4 / 2.4)
-
-against 18.7 / 30.6 / 39.6, 12.8 / 21.1 / 29.1 and 9.4 / 16.6 deg for the default pour on those
-grids. At dx 0.0125 all three means are within 3 deg of phi (single pours: 9 / 9 / 5 of 9).
-What keeps it from the target:
-- rest: within 1 s of the feed stopping 0 / 4 / 6 of 9 pours at dx 0.0125 (cfl 0.5; in the band
-  and at rest 0 / 4 / 4), 2 / 6 / 1 of 6 at dx 0.00625. With 3 s of settling at dx 0.0125 the
-  phi = 30 heaps stop 1.4-2.4 s after the feed and keep 29.5 deg; the phi = 20 surfaces go on
-  creeping at 5e-3 to 2e-2 m/s at 19.2 deg.
-  At dx 0.025 the heaps slump on (17.4 / 25.8 / 30.5 deg after 3 s). What still moves is the
-  edge of the stressed region (traced in a static wedge, n = 1.03): its outermost loaded cell has
-  a stress-free neighbour, so a vertical free side, and it cannot hold that (sigma_xx = 0 with
-  sigma_yy < 0 is outside any cohesionless envelope); it yields a little every step, a leak that
-  shrinks with dx. The neighbour is stress-free because its averaged strain rates read faces
-  beyond the surface; loaded_edge (below) takes those averages over the loaded points only;
-- loaded_edge (off by default): the wedges stand still (20 / 28 deg at phi = 30, n = 1.03:
-  4.0e-10 / 8.4e-11 m/s after 1 s against 4.8e-3 / 9.0e-3; 40 deg still slumps, to 26.8 deg), and
-  the pours come to rest far more often, but their slopes move. Default pour, dx 0.025, six pours:
-  16.8 / 31.5 / 34.9 deg (sd 2.0 / 2.1 / 3.3), at rest within 1 s 6 / 6 / 5 of 6, in the band and
-  at rest 2 / 5 / 1 (without it 5 / 1 / 3); at cfl 0.25 20.8 / 32.5 / 39.8 (at rest 6 / 5 / 5,
-  both 5 / 2 / 2), at cfl 0.125 22.6 / 39.3 / 28.4 (sd up to 10.7, at rest 6 / 3 / 0): not
-  converged in the step. At dx 0.0125 (three pours) 12.7 / 23.4 / 32.1 deg, at rest 3 / 3 / 2:
-  the stream's load still flattens it. Gentle pour, three pours: 17.0 / 30.4 /
-  38.4 deg at dx 0.025 (at rest 2 / 2 / 3 of 3) and 18.3 / 28.2 / 35.2 at dx 0.0125 (1 / 1 / 3).
-  A loose wedge (nu0 0.405, phi = 30) at 16 deg creeps more with it (7.6e-3 m/s against 2.7e-5:
-  a light face over a stress-free floor cell that no loaded point reads falls freely), at 24 deg
-  less (7e-13 against 1.5e-5). ALG2 then takes about twice the iterations (a phi = 30 pour at
-  dx 0.025: 75 against 36 per step, 5.2 against 1.7 s). tests/test_loaded_edge.py;
-- not converged at the finest grid: phi = 30 and 40 stand 2.7 and 3.4 deg lower at dx 0.00625
-  than at 0.0125, out of the band;
-- the slope is set by the deposit's strength, not by phi alone: at dx 0.025 deposit_packing 0.41 /
-  0.42 / 0.44 give 15.5 / 21.6 / 27.8, 17.5 / 27.2 / 36.7 and 20.6 / 36.1 / 41.2 deg (phi = 20 /
-  30 / 40 each). p_c of the deposit is 0.04 / 0.09 / 0.20 C = 630 / 1340 / 2940 Pa against a base
-  overburden of 1200-1900 Pa (0.10-0.15 m of heap): a deposit looser than the critical state of
-  the heap's pressure compacts under it, and on the compaction side eq. 7 is weaker than
-  Mohr-Coulomb; a denser one has the peak strength of the dilating side (up to n times). phi comes out only for a deposit near the critical state.
-  With the default deposit_packing (0.52) the gentle pour stands steep (dx 0.0125, clearance
-  0.02: 20.3 / 36.1 deg for phi = 20 / 30, at rest).
+glides outwards. The side walls and the top are free-slip. With dilate_to_critical_state
+(default) sheared material stops dilating at the critical packing nu_c(p) of its pressure
+(solids/continuity.py): an avalanche keeps the stress and the Mohr-Coulomb friction of the
+critical state, where one long step could dilate it to nu_min, stress-free. Landed material
+carries no stress until it has packed past nu_min; it packs at most to deposit_packing (default
+the mid packing 0.52), which therefore sets the strength p_c of a fresh heap.
 
 Recorded series (beside the model's max_speed, solids_mass, ...): slope_angle, slope_left,
 slope_right (deg; cases/heap_surface.py defines them: least-squares lines through the free surface
 h(x) between 20 % and 80 % of the heap height, mean of both flanks), heap_height (m), runout (m, the
-deposit's reach beyond the column, collapse mode; the half base width, pour and wedge modes), fed_mass (kg/m),
-mass_balance (kg/m: solids_mass - initial - fed, zero to round-off), inlet_clearance (m, pour: the
-inlet's height above the stressed heap under it; see inlet_clearance), feed_stop (s, pour: when the
-feed stops, feed_time or earlier if the heap chokes the inlet), feed_height (m, pour: the inlet's
-height, which a rising inlet changes), loose_fraction (share of the
-particles below nu_min), max_speed_loose (m/s, the fastest of them). A slope that cannot be fitted
-(no heap yet, a flank of fewer than 3 bins) is recorded as 0 (series must be finite). While the stream falls the bins
-under the inlet (feed_width + 2 dx wide) are left out of the profile.
-A checkpoint is written at every output so that the figures can draw the surface from the particles.
+deposit's reach beyond the column, collapse mode; the half base width, pour and wedge modes),
+fed_mass (kg/m), mass_balance (kg/m: solids_mass - initial - fed, zero to round-off),
+inlet_clearance (m, pour: the inlet's height above the stressed heap under it; see
+inlet_clearance), feed_stop (s, pour: when the feed stops, feed_time or earlier if the heap chokes
+the inlet), feed_height (m, pour: the inlet's height, which a rising inlet changes),
+loose_fraction (share of the particles below nu_min), max_speed_loose (m/s, the fastest of them).
+A slope that cannot be fitted (no heap yet, a flank of fewer than 3 bins) is recorded as 0 (series
+must be finite). While the stream falls the bins under the inlet (feed_width + 2 dx wide) are left
+out of the profile. A checkpoint is written at every output so that the figures can draw the
+surface from the particles.
 """
 from __future__ import annotations
 
@@ -148,9 +84,9 @@ SUMMARY = "a heap poured through a narrow feed onto a rough floor, or a column c
 G = 9.81
 L_REF = 1.0  # m, the length scale of C = c' rho_s g L (as in passive-earth-pressure)
 REST_SPEED = 1e-3  # m/s: the issue's "at rest", max particle speed below this
-#: The gentle pour of the module text: the same 48 kg/m at a quarter of the rate, landing at about
-#: 0.78 m/s (78 Pa on the apex against the default's 440 Pa), deposits near the critical packing of
-#: the heap's base pressure. Its slope depends far less on dx and the step; it does not come to rest.
+#: The gentle pour (tests/validation/heap.md): the same 48 kg/m at a quarter of the rate, landing at
+#: about 0.78 m/s (78 Pa on the apex against the default's 440 Pa), deposits near the critical packing
+#: of the heap's base pressure. Its slope depends far less on dx and the step; it does not come to rest.
 GENTLE_POUR = {"feed_rate": 10.0, "feed_time": 4.8, "feed_speed": 0.1, "feed_clearance": 0.03, "deposit_packing": 0.42}
 
 SETTINGS = (
@@ -171,7 +107,7 @@ SETTINGS = (
     Setting("loaded_edge", False, "", "at the heap's surface the averaged strain rates come from the stress-carrying "
             "neighbours only and a node's packing from its densest cell (solids/strain_rate_operator.py); measured: a "
             "20 deg wedge at phi = 30, n = 1.03, dx 0.025 is at rest to 4e-10 m/s with it, creeps at 4.8e-3 m/s without; "
-            "off by default: it moves the default pour's slopes, see the module docstring"),
+            "off by default: it moves the default pour's slopes (tests/validation/heap.md)"),
     Setting("floor_friction", 30.0, "deg", "floor friction angle (floor = friction)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("dx", 0.025, "m", "grid spacing", lo=0.005, hi=0.1),
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),

@@ -263,10 +263,9 @@ def test_dense_wedge_far_steeper_than_phi_stands_with_the_n_5_envelope(tmp_path)
 def test_gentle_pour_slope_converges_in_the_step_and_the_grid(tmp_path):
     """The default stream lands at about 1.1 m/s and presses on the apex with Q v / w = 440 Pa,
     a third of the overburden at the base of the heap; on finer grids the heap spreads under it
-    (cases/heap.py). A
-    gentle pour (10 kg/s/m for 4.8 s at 0.1 m/s, 0.03 m clearance: 78 Pa) with deposits near the
-    critical state of the heap's pressure (deposit_packing 0.42) gives the same slope on both grids
-    and both steps.
+    (tests/validation/heap.md). A gentle pour (10 kg/s/m for 4.8 s at 0.1 m/s, 0.03 m clearance:
+    78 Pa) with deposits near the critical state of the heap's pressure (deposit_packing 0.42) gives
+    the same slope on both grids and both steps.
 
     Measured at phi = 20, 60 outputs: 17.5 deg (dx 0.025, cfl 0.5), 17.7 (cfl 0.25), 18.4
     (dx 0.0125), in 4.5 / 5.8 / 15.4 s; the default pour gives 19.5 deg at dx 0.025 and 12.0 at
