@@ -108,6 +108,9 @@ SETTINGS = (
             "neighbours only and a node's packing from its densest cell (solids/strain_rate_operator.py); measured: a "
             "20 deg wedge at phi = 30, n = 1.03, dx 0.025 is at rest to 4e-10 m/s with it, creeps at 4.8e-3 m/s without; "
             "off by default: it moves the default pour's slopes (tests/validation/heap.md)"),
+    Setting("full_cell_fill", 0.5, "", "a cell whose particles fill at least this share of it has their packing; "
+            "one filled less has its mass spread over this share (solids/model.py). 0.25 keeps the thin toe of a "
+            "pour at its particles' packing: see tests/validation/heap.md", lo=0.0, hi=1.0, lo_open=True),
     Setting("floor_friction", 30.0, "deg", "floor friction angle (floor = friction)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("dx", 0.025, "m", "grid spacing", lo=0.005, hi=0.1),
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),
@@ -192,7 +195,7 @@ def build(settings: dict):
                         spacing_tolerance=spacing_tolerance(s), hold_at_no_slip=s["hold_at_floor"],
                         dilate_to_critical_state=s["dilate_to_critical_state"],
                         deposit_packing=s["deposit_packing"] or None, loaded_edge=s["loaded_edge"],
-                        particles=particles)
+                        full_cell_fill=s["full_cell_fill"], particles=particles)
     model.case_settings = dict(s)
     return scene, model
 

@@ -39,7 +39,7 @@ from .walls import (SIDES, clamp_particles, friction_faces, ghost_sign, hold_uns
                     wall_velocities)
 from .yield_set import model_constants
 
-FULL_CELL_FILL = 0.5  # a cell whose particles fill at least this share of it counts as full
+FULL_CELL_FILL = 0.5  # default: a cell whose particles fill at least this share of it counts as full
 FRINGE_MASS_FRACTION = 0.1  # faces lighter than this share of a face at nu_min are surface fringe
 STALL_FRACTION = 1e-6  # a compaction-limited substep this much shorter than asked for stops the run
 COMPACTION_FRACTION = 0.5  # largest share of the remaining log-gap ln(nu_max/nu_p) one step may close
@@ -63,12 +63,23 @@ class SolidsModel:
     neighbours only and a node's packing is that of its densest cell (solids/strain_rate_operator.py);
     off: a point carries stress only where every face it reads is solved for, and a node's packing
     is the mean of its cells.
+    full_cell_fill: a cell whose particles' bulk volume (B-spline weighted) fills at least this share
+    of it has their packing, nu = mass / (rho_s bulk volume); a cell filled less has its mass spread
+    over this share, nu = mass / (rho_s full_cell_fill V), so that the fringe the B-spline spreads
+    beyond a free surface stays below nu_min. Default FULL_CELL_FILL (0.5); with 2 x 2 particles per
+    cell a quarter (0.25) is one particle's bulk, and the thin, part-filled toe of a heap then keeps
+    its particles' packing and strength (tests/validation/heap.md).
     """
 
     def __init__(self, scene, penalty=10.0, tol=1e-5, max_iterations=400, particles: Particles | None = None,
                  feed=None, cap_at_cell_packing=False, spacing_tolerance=None, anderson=0, hold_at_no_slip=False,
-                 dilate_to_critical_state=False, deposit_packing=None, loaded_edge=False):
+                 dilate_to_critical_state=False, deposit_packing=None, loaded_edge=False,
+                 full_cell_fill=FULL_CELL_FILL):
         self.scene = scene
+        if not 0.0 < full_cell_fill <= 1.0:
+            raise InputError(f"full_cell_fill = {full_cell_fill} must lie in (0, 1]: the share of a cell that its "
+                             f"particles' bulk volume must fill for the cell to have their packing")
+        self.full_cell_fill = full_cell_fill
         if deposit_packing is not None and not scene.solids.nu_min < deposit_packing < scene.solids.nu_max:
             raise InputError(f"deposit_packing = {deposit_packing} must lie between nu_min = {scene.solids.nu_min} "
                              f"and nu_max = {scene.solids.nu_max} (exclusive)")
@@ -121,7 +132,8 @@ class SolidsModel:
         self.vel_u = np.divide(pu, mu, out=np.zeros_like(pu), where=mu > 0)
         self.vel_v = np.divide(pv, mv, out=np.zeros_like(pv), where=mv > 0)
         self.mass_fraction = mc / (rho * g.cell_volume)  # solids volume per cell volume (mass-based)
-        self.nu = np.divide(mc / rho, np.maximum(vc, FULL_CELL_FILL * g.cell_volume), out=np.zeros_like(mc))
+        self.fill = vc / g.cell_volume  # the particles' bulk volume per cell volume
+        self.nu = np.divide(mc / rho, np.maximum(vc, self.full_cell_fill * g.cell_volume), out=np.zeros_like(mc))
         np.minimum(self.nu, np.divide(mc / rho, vc, out=np.zeros_like(mc), where=vc > 0), out=self.nu)
 
     # --- the step -----------------------------------------------------------------------------
