@@ -37,7 +37,12 @@ measured, protocol by protocol and grid by grid, and why, is in tests/validation
   heap is near the critical state (heap_stress_scale.py);
 - the outermost stressed cell of a slope has a free vertical side, which no cohesionless yield set
   holds, so slopes below phi creep at their edge, a leak that shrinks with dx; loaded_edge removes
-  it on a wedge but moves the pours' slopes.
+  it on a wedge but moves the pours' slopes;
+- a pour's toe is thinner than half a cell, and the cell packing rule dilutes it to just above
+  nu_min, where it spreads over the floor for good; full_cell_fill = 0.25 keeps it at its
+  particles' packing. The gentle pour with loaded_edge and full_cell_fill = 0.25 meets the item
+  for phi = 20 and 30 in most pours on two grids, and not for phi = 40 (stress-free grains roll
+  down its flanks).
 
 The floor is rough, no-slip or Coulomb friction of angle floor_friction: on a frictionless floor
 no heap can stand (its base slides out). With hold_at_floor (default) stress-free grains touching
