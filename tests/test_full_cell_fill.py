@@ -12,10 +12,11 @@ import pytest
 
 import twophase as tp
 from cases import heap
-from heap_runs import COARSE_DX
 from cases.runner import run_case
 from solids.model import SolidsModel
 from twophase.errors import InputError
+
+from heap_runs import COARSE_DX
 
 RHO = 3000.0
 MAT = tp.GranularMaterial(density=RHO, phi_deg=30, n=5, nu_min=0.4, nu_max=0.64, C=0.5 * RHO * 9.81)
