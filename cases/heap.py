@@ -41,8 +41,8 @@ measured, protocol by protocol and grid by grid, and why, is in tests/validation
 - a pour's toe is thinner than half a cell, and the cell packing rule dilutes it to just above
   nu_min, where it spreads over the floor for good; full_cell_fill = 0.25 keeps it at its
   particles' packing. The gentle pour with loaded_edge and full_cell_fill = 0.25 meets the item
-  for phi = 20 and 30 in most pours on two grids, and not for phi = 40 (stress-free grains roll
-  down its flanks).
+  for phi = 20 and 30 in most pours on two grids, and not for phi = 40 (at dx 0.0125 its toe
+  still creeps at nu_min; at dx 0.025 stress-free grains roll down its flanks too).
 
 The floor is rough, no-slip or Coulomb friction of angle floor_friction: on a frictionless floor
 no heap can stand (its base slides out). With hold_at_floor (default) stress-free grains touching
@@ -308,10 +308,16 @@ def rest_time(result, threshold=None) -> float:
     return float(t[k]) if k < len(t) else math.nan
 
 
+def rest_after_feed(result) -> float:
+    """Pour: how long (s) after the feed stopped (feed_stop_time) the heap came to rest for good
+    (rest_time, at REST_SPEED); nan if it never did."""
+    return rest_time(result) - feed_stop_time(result)
+
+
 def at_rest_within(result, seconds=1.0) -> bool:
     """The issue's rest criterion for a pour: max_speed below REST_SPEED from some output no later
-    than ``seconds`` after the feed stopped (feed_stop_time) to the end of the run."""
-    return bool(rest_time(result) <= feed_stop_time(result) + seconds + 1e-9)
+    than ``seconds`` after the feed stopped to the end of the run."""
+    return bool(rest_after_feed(result) <= seconds + 1e-9)
 
 
 def plot(result, out_dir) -> list[Path]:

@@ -126,6 +126,7 @@ class StrainRateOperator:
         # the rows each point evaluates directly, and which faces they read (at_material)
         self._direct = (exx_c.tocsr(), eyy_c.tocsr(), exy_n.tocsr())
         self._direct_reads = tuple(abs(m) for m in self._direct)
+        self._material_key = None  # the (unknown, carrying) masks of at_material's last assembly
         # quadrature weights of the points (m^2 per unit depth), the mean of the two rules
         wn = np.full((nx + 1, ny + 1), 0.5 * dx * dx)
         wn[0, :] *= 0.5
@@ -147,20 +148,23 @@ class StrainRateOperator:
         and carrying, a cell's shear rate the mean over its valid, carrying corners (module
         docstring); with none, the average is empty. Returns (B, e0, complete): complete is True
         where the point's own rows are valid and both of its averages are non-empty."""
-        exx_c, eyy_c, exy_n = self._direct
         nc = self.n_cells
-        cell_ok = ((self._direct_reads[0] @ unknown) == 0) & ((self._direct_reads[1] @ unknown) == 0)
-        node_ok = (self._direct_reads[2] @ unknown) == 0
-        to_nodes, node_has = _mean_over(self.cell_to_node, cell_ok & carrying[:nc])
-        to_cells, cell_has = _mean_over(self.node_to_cell, node_ok & carrying[nc:])
-        exx_n = to_nodes @ exx_c
-        eyy_n = to_nodes @ eyy_c
-        exy_c = to_cells @ exy_n
-        B = sp.vstack([exx_c, exx_n, eyy_c, eyy_n, exy_c, exy_n]).tocsr()
+        key = self._material_key
+        if key is None or not (np.array_equal(key[0], unknown) and np.array_equal(key[1], carrying)):
+            # a new edge: assemble (a material at rest keeps its edge, and reuses the last operator)
+            exx_c, eyy_c, exy_n = self._direct
+            cell_ok = ((self._direct_reads[0] @ unknown) == 0) & ((self._direct_reads[1] @ unknown) == 0)
+            node_ok = (self._direct_reads[2] @ unknown) == 0
+            to_nodes, node_has = _mean_over(self.cell_to_node, cell_ok & carrying[:nc])
+            to_cells, cell_has = _mean_over(self.node_to_cell, node_ok & carrying[nc:])
+            B = sp.vstack([exx_c, to_nodes @ exx_c, eyy_c, to_nodes @ eyy_c, to_cells @ exy_n, exy_n]).tocsr()
+            complete = np.concatenate([cell_ok & cell_has, node_ok & node_has])
+            self._material_key = (unknown.copy(), carrying.copy())
+            self._material = (B, to_cells, complete)
+        B, to_cells, complete = self._material
         e0 = e0.copy()
         xy = e0[2 * self.n_points:]  # the wall term lives in the shear rows only
         xy[:nc] = to_cells @ xy[nc:]
-        complete = np.concatenate([cell_ok & cell_has, node_ok & node_has])
         return B, e0, complete
 
     def max_to_nodes(self, cell_values):

@@ -16,13 +16,18 @@ COARSE_DX = 0.025  # m
 ENSEMBLE_OUTPUTS = (11, 20, 25, 30, 35, 40)
 
 
+def pour(out, phi, outputs, **settings):
+    """One pour at COARSE_DX (the case's defaults unless settings say otherwise); its Result."""
+    return run_case(heap, {"dx": COARSE_DX, "phi": phi, "outputs": outputs, **settings}, out=out, progress=False,
+                    plot=False)
+
+
 def pours(tmp_path, phi, **settings):
     """The default pour at COARSE_DX once per ENSEMBLE_OUTPUTS: (final slopes in deg, how many came
     to rest within 1 s of the feed stopping, heap.at_rest_within)."""
     slopes, at_rest = [], 0
     for k in ENSEMBLE_OUTPUTS:
-        res = run_case(heap, {"dx": COARSE_DX, "phi": phi, "outputs": k, **settings},
-                       out=tmp_path / str(k), progress=False, plot=False)
+        res = pour(tmp_path / str(k), phi, k, **settings)
         slopes.append(float(res.series["slope_angle"][-1]))
         at_rest += heap.at_rest_within(res)
     return slopes, at_rest

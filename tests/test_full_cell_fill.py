@@ -12,11 +12,10 @@ import pytest
 
 import twophase as tp
 from cases import heap
-from cases.runner import run_case
 from solids.model import SolidsModel
 from twophase.errors import InputError
 
-from heap_runs import COARSE_DX
+from heap_runs import pour
 
 RHO = 3000.0
 MAT = tp.GranularMaterial(density=RHO, phi_deg=30, n=5, nu_min=0.4, nu_max=0.64, C=0.5 * RHO * 9.81)
@@ -55,10 +54,9 @@ def test_the_toe_of_gentle_phi_20_pours_stops_only_when_part_filled_cells_keep_t
     full_cell_fill 0.25 19.6 / 20.2 deg, at rest (3.1e-8 and 7.4e-7 m/s at the end); with 0.5
     17.4 / 15.8 deg, still moving at 2.3e-2 / 4.8e-2 m/s 1 s after the feed stopped, the toe's
     stressed particles at nu_p 0.401 spreading over the floor."""
-    def pour(f, k):
-        return run_case(heap, {**heap.GENTLE_POUR, "dx": COARSE_DX, "phi": 20.0, "outputs": k, "loaded_edge": True,
-                               "full_cell_fill": f}, out=tmp_path / f"{f}-{k}", progress=False, plot=False)
+    def gentle(f, k):
+        return pour(tmp_path / f"{f}-{k}", 20.0, k, **heap.GENTLE_POUR, loaded_edge=True, full_cell_fill=f)
     for k in (50, 80):
-        quarter, half = pour(0.25, k), pour(0.5, k)
+        quarter, half = gentle(0.25, k), gentle(0.5, k)
         assert heap.at_rest_within(quarter) and abs(quarter.series["slope_angle"][-1] - 20.0) <= 3.0
         assert not heap.at_rest_within(half) and half.series["max_speed"][-1] > 1e-2

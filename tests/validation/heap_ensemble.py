@@ -45,13 +45,11 @@ def one_pour(phi, outputs, dx, extra, out):
     res = run_case(heap, {"mode": "pour", "phi": phi, "dx": dx, "outputs": outputs, **extra}, out=out,
                    progress=False, plot=False)
     ser = res.series
-    t_rest = heap.rest_time(res, REST_SPEED)
     stop = heap.feed_stop_time(res)  # feed_time, or when the heap choked the inlet
-    after = t_rest - stop if math.isfinite(t_rest) else math.nan
     clear = float(np.min(ser["inlet_clearance"])) / dx  # cells between the inlet and the heap, at the closest
     return {"phi": phi, "outputs": outputs, "slope": float(ser["slope_angle"][-1]), "min_clearance_cells": clear,
             "feed_stop": stop, "fed_mass": float(ser["fed_mass"][-1]),
-            "max_speed": float(ser["max_speed"][-1]), "rest_after_stop": after,
+            "max_speed": float(ser["max_speed"][-1]), "rest_after_stop": heap.rest_after_feed(res),
             "at_rest": heap.at_rest_within(res, REST_WITHIN), "wall_s": time.perf_counter() - t0}
 
 
