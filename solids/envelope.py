@@ -135,3 +135,46 @@ def principal_stresses(sxx, syy, sxy):
     mean = -0.5 * (sxx + syy)
     radius = np.hypot(0.5 * (sxx - syy), sxy)
     return mean + radius, mean - radius
+
+
+def mobilised_friction_angle(S1, S2):
+    """The friction angle (deg) a stress mobilises in its plane: asin((S1 - S2)/(S1 + S2)) for
+    in-plane principal stresses S1, S2 (compression positive, any units); the Mohr-Coulomb angle of
+    the line through the origin that touches its Mohr circle. Scalars or arrays; 0 where S1 + S2 <= 0."""
+    S1, S2 = np.asarray(S1, dtype=np.float64), np.asarray(S2, dtype=np.float64)
+    total = S1 + S2
+    ratio = np.divide(np.abs(S1 - S2), total, out=np.zeros(np.broadcast(S1, S2).shape), where=total > 0)
+    return np.degrees(np.arcsin(np.minimum(ratio, 1.0)))
+
+
+def plane_strain_friction_angle(phi_deg, n, *, tension_cutoff=True, model="srivastava-sundaresan"):
+    """The largest friction angle (deg) the yield envelope mobilises in plane strain: the steepest
+    cohesionless slope (infinite-slope limit) that material in its strongest state can stand.
+
+    The maximum of :func:`mobilised_friction_angle` over the envelope of :func:`yield_envelope`,
+    refined in theta. At the critical state (isochoric shear) the envelope mobilises exactly phi
+    (module text). Where the flow dilates, the out-of-plane deviator S_33 = -div v / 3 is not zero,
+    the in-plane Mohr circle grows against the mean pressure, and more is mobilised: for n -> 1 the
+    dilating side is the Drucker-Prager cone |sigma'| = sqrt2 k p, k = n sin phi, whose plane-strain
+    angle under its own associated flow is tan phi_ps = k / sqrt(1 - 4 k^2 / 3) (the standard
+    match of that cone to Mohr-Coulomb in plane strain): 45.8 deg for phi = 40, n = 1.03, and
+    43.8 deg for the critical-state model (k = sin phi). For larger n, eq. 7 gives A up to
+    n p sin phi at low p/p_c and the envelope reaches the tension cut-off, where a Mohr circle
+    through the origin mobilises 90 deg. Raises InputError for bad arguments.
+    """
+    from scipy.optimize import minimize_scalar
+
+    _check(phi_deg, n, model)
+    env = yield_envelope(phi_deg, n, tension_cutoff=tension_cutoff, model=model)
+    angle = mobilised_friction_angle(env.S1, env.S2)
+    k = int(np.argmax(angle))
+    lo, hi = env.theta[max(k - 1, 0)], env.theta[min(k + 1, env.theta.size - 1)]
+    if hi <= lo:
+        return float(angle[k])
+
+    def minus_angle(theta):
+        S1, S2, _ = envelope_point(theta, phi_deg, n, tension_cutoff=tension_cutoff, model=model)
+        return -float(mobilised_friction_angle(S1, S2))
+
+    best = minimize_scalar(minus_angle, bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
+    return max(float(angle[k]), -float(best.fun))

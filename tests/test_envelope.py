@@ -9,7 +9,8 @@ import pytest
 from hypothesis import assume, given, settings, strategies as st
 
 from cases.envelope import command, draw_envelopes, register, resolve_n
-from solids.envelope import critical_state_point, envelope_point, principal_stresses, yield_envelope
+from solids.envelope import (critical_state_point, envelope_point, mobilised_friction_angle,
+                             plane_strain_friction_angle, principal_stresses, yield_envelope)
 from solids.frictional_stress import (N_FIXED, SRIVASTAVA_SUNDARESAN, compaction_ratio, frictional_stress,
                                       never_tensile_n)
 from solids.kinematics import strain_rate_norm
@@ -104,6 +105,37 @@ def test_any_strain_rate_lands_on_the_envelope_at_its_principal_angle(e, n, cuto
     assume(not _near_apex(e, n))
     assert sorted([float(S1), float(S2)]) == pytest.approx(sorted([float(s_big), float(s_small)]), abs=1e-6)
     assert float(S3) == pytest.approx(-r[5], abs=1e-6)
+
+
+def _drucker_prager_plane_strain_angle(k):
+    """The plane-strain friction angle (deg) of the cone sqrt(J2) = k p under associated flow: the
+    standard Drucker-Prager / Mohr-Coulomb match tan phi = k / sqrt(1 - 4 k^2 / 3), i.e.
+    alpha = tan phi / sqrt(9 + 12 tan^2 phi) with alpha = k / 3 (Drucker & Prager 1952, Q. Appl.
+    Math. 10, 157; also tabulated in Chen & Mizuno 1990, Nonlinear Analysis in Soil Mechanics)."""
+    return math.degrees(math.atan(k / math.sqrt(1.0 - 4.0 * k * k / 3.0)))
+
+
+def test_critical_state_mobilises_exactly_phi():
+    for phi in (20.0, 30.0, 40.0):
+        assert mobilised_friction_angle(*critical_state_point(phi)) == pytest.approx(phi, abs=1e-12)
+
+
+@pytest.mark.parametrize("phi", [20.0, 30.0, 40.0])
+def test_plane_strain_strength_of_a_dilating_cone_is_the_drucker_prager_match(phi):
+    """n = 1.03: the dilating side is the cone |sigma'| = sqrt2 (n sin phi) p, stronger than phi in
+    plane strain (21.1 / 32.6 / 45.8 deg); the critical-state model is the cone k = sin phi."""
+    s = math.sin(math.radians(phi))
+    assert plane_strain_friction_angle(phi, 1.03) == pytest.approx(_drucker_prager_plane_strain_angle(1.03 * s), abs=1e-6)
+    assert plane_strain_friction_angle(phi, 1.03, model="critical-state") == pytest.approx(
+        _drucker_prager_plane_strain_angle(s), abs=1e-6)
+    assert plane_strain_friction_angle(phi, 1.03) > phi + 1.0
+
+
+@pytest.mark.parametrize("phi", [20.0, 30.0, 40.0])
+def test_the_report_exponent_stands_a_vertical_cut_at_low_pressure(phi):
+    """n = 5 with the cut-off: below p_c eq. 7 gives A up to n p sin phi and the envelope meets the
+    tension cut-off, a Mohr circle through the origin (90 deg)."""
+    assert plane_strain_friction_angle(phi, 5.0) == pytest.approx(90.0, abs=1e-6)
 
 
 def test_principal_stresses_sorts_compression_positive():
