@@ -63,6 +63,8 @@ inlet_clearance (m, pour: the inlet's height above the stressed heap under it; s
 inlet_clearance), feed_stop (s, pour: when the feed stops, feed_time or earlier if the heap chokes
 the inlet), feed_height (m, pour: the inlet's height, which a rising inlet changes),
 loose_fraction (share of the particles below nu_min), max_speed_loose (m/s, the fastest of them).
+deposit_fill (the share of the area under the surface that the particles' bulk volumes fill,
+cases/heap_surface.py: 1 for a seeded block; 0 while there is no profile).
 A slope that cannot be fitted (no heap yet, a flank of fewer than 3 bins) is recorded as 0 (series
 must be finite). While the stream falls the bins under the inlet (feed_width + 2 dx wide) are left
 out of the profile. A checkpoint is written at every output so that the figures can draw the
@@ -76,7 +78,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cases.heap_surface import slope_angle, surface_profile
+from cases.heap_surface import deposit_fill, slope_angle, surface_profile
 from cases.settings import STRESS_MODEL_SETTINGS, Setting, spacing_setting, spacing_tolerance
 from solids.feed import Feed
 from solids.model import SolidsModel
@@ -114,8 +116,9 @@ SETTINGS = (
             "20 deg wedge at phi = 30, n = 1.03, dx 0.025 is at rest to 4e-10 m/s with it, creeps at 4.8e-3 m/s without; "
             "off by default: it moves the default pour's slopes (tests/validation/heap.md)"),
     Setting("full_cell_fill", 0.5, "", "a cell whose particles fill at least this share of it has their packing; "
-            "one filled less has its mass spread over this share (solids/model.py). 0.25 keeps the thin toe of a "
-            "pour at its particles' packing: see tests/validation/heap.md", lo=0.0, hi=1.0, lo_open=True),
+            "one filled less has its mass spread over this share (solids/model.py). It is also how full a cell of "
+            "landing grains must be to carry stress: below 0.5 the deposit freezes as a skeleton (at 0.25 the "
+            "particles' bulk fills 0.37-0.53 of the heap, measured: tests/validation/heap.md)", lo=0.5, hi=1.0),
     Setting("floor_friction", 30.0, "deg", "floor friction angle (floor = friction)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("dx", 0.025, "m", "grid spacing", lo=0.005, hi=0.1),
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),
@@ -227,7 +230,8 @@ def stream_fall_time(s, inlet_height=None) -> float:
 
 
 def measure(x, y, t, s, length, feed_stop=None, inlet_height=None):
-    """(Slope, bin centres, h) of particles at (x, y) at time t, settings s (see heap_surface);
+    """(Slope, bin centres, h) of particles at (x, y) at time t, settings s (see heap_surface; h is
+    nan in the bins under a falling stream);
     feed_stop (s): when the feed stopped (default feed_time; earlier if the heap choked the inlet);
     inlet_height (m): where the inlet is (default feed_height; a rising inlet is higher)."""
     dx = s["dx"]
@@ -257,7 +261,7 @@ def extra_series(model) -> dict:
     length = model.grid.length_x
     stop = model.feed.stop_time if model.feed is not None else None
     inlet = model.feed.height if model.feed is not None else None
-    slope, _, _ = measure(P.x, P.y, model.time, s, length, stop, inlet)
+    slope, _, h = measure(P.x, P.y, model.time, s, length, stop, inlet)
     fed = model.feed.fed_mass if model.feed is not None else 0.0
     loose = P.nu < mat.nu_min
     speed = np.sqrt(P.u ** 2 + P.v ** 2)
@@ -269,9 +273,14 @@ def extra_series(model) -> dict:
         extra["feed_height"] = model.feed.height
     return {"slope_angle": slope.angle_deg if math.isfinite(slope.angle_deg) else 0.0, "slope_left": nan0(slope.left), "slope_right": nan0(slope.right),
             "heap_height": slope.height, "runout": runout(P.x, s, length), "fed_mass": fed,
+            "deposit_fill": _finite(deposit_fill(P.x, P.volume(mat.density), length, s["dx"], h)),
             "mass_balance": float(P.mass.sum()) - model.initial_mass - fed,
             "loose_fraction": float(loose.mean()) if P.count else 0.0,
             "max_speed_loose": float(speed[loose].max()) if loose.any() else 0.0, **extra}
+
+
+def _finite(v):
+    return v if math.isfinite(v) else 0.0
 
 
 def inlet_clearance(model) -> float:

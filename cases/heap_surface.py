@@ -15,6 +15,16 @@ atan(-s) on the right one (negative if the flank leans the wrong way), in degree
 than 3 such bins has no angle. The slope angle is the mean of the flank angles that exist. The
 window (0.2, 0.8) leaves out the rounded apex and the toe, where the flow of a real or a simulated
 heap departs from a plane.
+
+Deposit fill. The particles' bulk volumes V_p = m_p / (rho_s nu_p) (solids/particles.py) over the
+area under the profile,
+
+    fill = sum_p V_p / (b sum_i h_i)       (over the bins with a height, and their particles),
+
+is 1 for a uniformly seeded block, and should stay near 1 in a deposit: the packing nu_p the
+particles carry (and the strength p_c(nu) it gives) is then the packing of the space the heap
+occupies. Below 1 the particles stand apart as a skeleton whose mass fraction, fill x nu_p, is
+lower than the packing that carries its stress (tests/validation/heap.md, "The deposit's fill").
 """
 from __future__ import annotations
 
@@ -62,6 +72,18 @@ def surface_profile(x, y, length, bin_width, half_spacing, exclude=None):
     if exclude is not None:
         h[(centres >= exclude[0]) & (centres <= exclude[1])] = np.nan
     return centres, h
+
+
+def deposit_fill(x, bulk_volume, length, bin_width, h):
+    """The share of the area under the profile h (m, from surface_profile with the same length and
+    bin_width; nan bins left out with their particles) that the particles' bulk volumes (m^2 per m,
+    at x) fill; nan where the profile encloses no area (module docstring)."""
+    nb = len(h)
+    area = bin_width * float(np.nansum(h))
+    if area <= 0 or not len(x):
+        return math.nan
+    k = np.clip(np.floor(np.asarray(x) * nb / length).astype(np.int64), 0, nb - 1)
+    return float(np.sum(np.asarray(bulk_volume)[np.isfinite(h)[k]]) / area)
 
 
 def _fit(xs, hs, sign):

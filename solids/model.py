@@ -40,6 +40,7 @@ from .walls import (SIDES, clamp_particles, friction_faces, ghost_sign, hold_uns
 from .yield_set import model_constants
 
 FULL_CELL_FILL = 0.5  # default: a cell whose particles fill at least this share of it counts as full
+MIN_FULL_CELL_FILL = 0.5  # below it a deposit freezes as a skeleton (the docstring of SolidsModel)
 FRINGE_MASS_FRACTION = 0.1  # faces lighter than this share of a face at nu_min are surface fringe
 STALL_FRACTION = 1e-6  # a compaction-limited substep this much shorter than asked for stops the run
 COMPACTION_FRACTION = 0.5  # largest share of the remaining log-gap ln(nu_max/nu_p) one step may close
@@ -66,9 +67,12 @@ class SolidsModel:
     full_cell_fill: a cell whose particles' bulk volume (B-spline weighted) fills at least this share
     of it has their packing, nu = mass / (rho_s bulk volume); a cell filled less has its mass spread
     over this share, nu = mass / (rho_s full_cell_fill V), so that the fringe the B-spline spreads
-    beyond a free surface stays below nu_min. Default FULL_CELL_FILL (0.5); with 2 x 2 particles per
-    cell a quarter (0.25) is one particle's bulk, and the thin, part-filled toe of a heap then keeps
-    its particles' packing and strength (tests/validation/heap.md).
+    beyond a free surface stays below nu_min. Default FULL_CELL_FILL (0.5); valid
+    MIN_FULL_CELL_FILL (0.5) to 1. The share is also how full a cell of landing grains must be
+    before it carries stress and stops them: below 0.5 a deposit freezes as a skeleton of
+    particles standing apart (measured in gentle heap pours: at 0.25 the particles' bulk volumes
+    fill 0.37-0.53 of the heap, at 0.1 0.30, at 0.5 0.87-0.93; tests/validation/heap.md), whose
+    mass fraction is far below the packing that carries its stress.
     """
 
     def __init__(self, scene, penalty=10.0, tol=1e-5, max_iterations=400, particles: Particles | None = None,
@@ -76,9 +80,11 @@ class SolidsModel:
                  dilate_to_critical_state=False, deposit_packing=None, loaded_edge=False,
                  full_cell_fill=FULL_CELL_FILL):
         self.scene = scene
-        if not 0.0 < full_cell_fill <= 1.0:
-            raise InputError(f"full_cell_fill = {full_cell_fill} must lie in (0, 1]: the share of a cell that its "
-                             f"particles' bulk volume must fill for the cell to have their packing")
+        if not MIN_FULL_CELL_FILL <= full_cell_fill <= 1.0:
+            raise InputError(f"full_cell_fill = {full_cell_fill} must lie in [{MIN_FULL_CELL_FILL}, 1]: the share of a "
+                             f"cell that its particles' bulk volume must fill for the cell to have their packing "
+                             f"(below {MIN_FULL_CELL_FILL} landing grains stop before their cells fill, and a "
+                             f"deposit freezes as a skeleton)")
         self.full_cell_fill = full_cell_fill
         if deposit_packing is not None and not scene.solids.nu_min < deposit_packing < scene.solids.nu_max:
             raise InputError(f"deposit_packing = {deposit_packing} must lie between nu_min = {scene.solids.nu_min} "

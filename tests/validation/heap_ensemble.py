@@ -7,7 +7,7 @@
 A poured heap grows by avalanches, and where the last one stops is sensitive to the step sequence:
 at dx 0.025 changing only the number of outputs (which moves the adaptive CFL steps) moves the final
 slope by several degrees. A single run therefore says little; this script pours the same heap once
-per output count and reports, for each phi, every run (final slope, final max speed, time to rest
+per output count and reports, for each phi, every run (final slope, final max speed, deposit fill, time to rest
 after the feed stops) and the ensemble: mean and standard deviation of the slope, how many runs are
 within phi +- 3 deg, and how many are at rest (max speed < 1e-3 m/s to the end, reached within 1 s
 of the feed stopping), and in how many the heap grew up to the inlet (heap.inlet_clearance below one
@@ -50,6 +50,7 @@ def one_pour(phi, outputs, dx, extra, out):
     return {"phi": phi, "outputs": outputs, "slope": float(ser["slope_angle"][-1]), "min_clearance_cells": clear,
             "feed_stop": stop, "fed_mass": float(ser["fed_mass"][-1]),
             "max_speed": float(ser["max_speed"][-1]), "rest_after_stop": heap.rest_after_feed(res),
+            "deposit_fill": float(ser["deposit_fill"][-1]),
             "at_rest": heap.at_rest_within(res, REST_WITHIN), "wall_s": time.perf_counter() - t0}
 
 
@@ -75,14 +76,15 @@ def main():
     extra = {**(heap.GENTLE_POUR if a.gentle else {}), **dict(kv.split("=", 1) for kv in a.set)}
     phis = [float(p) for p in a.phis.split(",")]
     rows = []
-    print(f"{'phi':>4s} {'outputs':>7s} {'slope':>6s} {'vmax':>9s} {'rest':>5s} {'clear':>5s} {'wall s':>6s}", flush=True)
+    print(f"{'phi':>4s} {'outputs':>7s} {'slope':>6s} {'vmax':>9s} {'rest':>5s} {'clear':>5s} {'fill':>5s} {'wall s':>6s}",
+          flush=True)
     for phi in phis:
         for k in (int(v) for v in a.outputs.split(",")):
             r = one_pour(phi, k, a.dx, extra, out / f"phi{phi:g}-outputs{k}")
             rows.append(r)
             rest = "-" if not math.isfinite(r["rest_after_stop"]) else f"{r['rest_after_stop']:.2f}"
             print(f"{phi:4.0f} {k:7d} {r['slope']:6.1f} {r['max_speed']:9.2e} {rest:>5s} {r['min_clearance_cells']:5.1f} "
-                  f"{r['wall_s']:6.0f}", flush=True)
+                  f"{r['deposit_fill']:5.2f} {r['wall_s']:6.0f}", flush=True)
     sums = [summary(rows, phi) for phi in phis]
     label = (["gentle pour"] if a.gentle else []) + a.set
     print(f"\nensemble (dx = {a.dx} m{', ' + ', '.join(label) if label else ''}): slope within +-{BAND:g} deg of phi, "
@@ -92,7 +94,8 @@ def main():
               f"at rest {s['at_rest']}/{s['runs']}, both {s['both']}/{s['runs']}; the heap reached the inlet in "
               f"{s['inlet_reached']}/{s['runs']}")
     print("(clear: the least height of the inlet above the stressed heap under it, in cells; below 1 the feed "
-          "inserts rows into the heap)")
+          "inserts rows into the heap; fill: the share of the area under the surface the particles' bulk fills, "
+          "heap_surface.deposit_fill)")
     out.mkdir(parents=True, exist_ok=True)
     (out / "ensemble.json").write_text(json.dumps({"settings": {"dx": a.dx, **extra}, "runs": rows, "summary": sums},
                                                   indent=1))
