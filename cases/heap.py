@@ -38,11 +38,14 @@ measured, protocol by protocol and grid by grid, and why, is in tests/validation
 - the outermost stressed cell of a slope has a free vertical side, which no cohesionless yield set
   holds, so slopes below phi creep at their edge, a leak that shrinks with dx; loaded_edge removes
   it on a wedge but moves the pours' slopes;
-- a pour's toe is thinner than half a cell, and the cell packing rule dilutes it to just above
-  nu_min, where it spreads over the floor for good; full_cell_fill = 0.25 keeps it at its
-  particles' packing. The gentle pour with loaded_edge and full_cell_fill = 0.25 meets the item
-  for phi = 20 and 30 in most pours on two grids, and not for phi = 40 (at dx 0.0125 its toe
-  still creeps at nu_min; at dx 0.025 stress-free grains roll down its flanks too).
+- a pour's toe ends as a layer one cell thick at the critical state of almost no pressure, which
+  the heap behind it pushes out over the floor: the gentle pour with loaded_edge rests in about
+  half its pours. A smaller full_cell_fill stopped the toe only by freezing the deposit as a
+  skeleton (deposit_fill 0.28-0.53), so values below 0.5 are refused;
+- in plane strain the envelope stands more than phi wherever the material is denser than the
+  critical state (solids.envelope.plane_strain_friction_angle: 45.8 deg at phi = 40 for n = 1.03,
+  a vertical cut for n = 5 at low p/p_c), so a steep heap lands anywhere between where its last
+  avalanche overshoots and that peak.
 
 The floor is rough, no-slip or Coulomb friction of angle floor_friction: on a frictionless floor
 no heap can stand (its base slides out). With hold_at_floor (default) stress-free grains touching
@@ -118,7 +121,7 @@ SETTINGS = (
     Setting("full_cell_fill", 0.5, "", "a cell whose particles fill at least this share of it has their packing; "
             "one filled less has its mass spread over this share (solids/model.py). It is also how full a cell of "
             "landing grains must be to carry stress: below 0.5 the deposit freezes as a skeleton (at 0.25 the "
-            "particles' bulk fills 0.37-0.53 of the heap, measured: tests/validation/heap.md)", lo=0.5, hi=1.0),
+            "particles' bulk fills 0.28-0.53 of the heap, measured: tests/validation/heap.md)", lo=0.5, hi=1.0),
     Setting("floor_friction", 30.0, "deg", "floor friction angle (floor = friction)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("dx", 0.025, "m", "grid spacing", lo=0.005, hi=0.1),
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),

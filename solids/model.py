@@ -71,7 +71,7 @@ class SolidsModel:
     MIN_FULL_CELL_FILL (0.5) to 1. The share is also how full a cell of landing grains must be
     before it carries stress and stops them: below 0.5 a deposit freezes as a skeleton of
     particles standing apart (measured in gentle heap pours: at 0.25 the particles' bulk volumes
-    fill 0.37-0.53 of the heap, at 0.1 0.30, at 0.5 0.87-0.93; tests/validation/heap.md), whose
+    fill 0.28-0.53 of the heap, at 0.1 0.30, at 0.5 0.76-0.97; tests/validation/heap.md), whose
     mass fraction is far below the packing that carries its stress.
     """
 
