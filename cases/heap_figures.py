@@ -60,14 +60,20 @@ def figures(result, out_dir: Path) -> list[Path]:
     length = result.grid.nx * result.grid.dx
     snaps = _snapshots(result)
     stop = heap.feed_stop_time(result) if s["mode"] == "pour" else None
-    inlet = float(result.series["feed_height"][-1]) if "feed_height" in result.series else None
+    ser = result.series
+
+    def inlet(t):  # where a rising inlet was at time t (m); None: the fixed feed_height
+        if "feed_height" not in ser:
+            return None
+        return float(np.interp(t, ser["time"], ser["feed_height"]))
+
     paths = []
     # surface profile over time
     fig, ax = plt.subplots(figsize=(7, 3.5))
     cmap = plt.get_cmap("viridis")
     t_end = snaps[-1][0] if snaps else 1.0
     for t, st in snaps:
-        _, xc, h = heap.measure(st["particles/x"], st["particles/y"], t, s, length, stop, inlet)
+        _, xc, h = heap.measure(st["particles/x"], st["particles/y"], t, s, length, stop, inlet(t))
         ax.plot(xc, h, color=cmap(t / t_end), lw=1)
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, t_end))
     fig.colorbar(sm, ax=ax, label="t (s)")
@@ -80,7 +86,7 @@ def figures(result, out_dir: Path) -> list[Path]:
     if snaps:
         t, st = snaps[-1]
         x, y, nu = st["particles/x"], st["particles/y"], st["particles/nu"]
-        slope, xc, h = heap.measure(x, y, t, s, length, stop, inlet)
+        slope, xc, h = heap.measure(x, y, t, s, length, stop, inlet(t))
         fig, ax = plt.subplots(figsize=(7, 3.5))
         sc = ax.scatter(x, y, c=nu, s=2, cmap="cividis", vmin=float(s["nu_min"]) - 0.1, vmax=float(s["nu_max"]))
         fig.colorbar(sc, ax=ax, label="ν of the particles")
@@ -103,7 +109,6 @@ def figures(result, out_dir: Path) -> list[Path]:
         ax.legend(fontsize=7, loc="upper right")
         paths.append(save_figure(fig, out_dir / "slope.png"))
     # time to come to rest
-    ser = result.series
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(6, 5), sharex=True)
     a1.semilogy(ser["time"], np.maximum(ser["max_speed"], 1e-12), ".-", label="max particle speed")
     a1.semilogy(ser["time"], np.maximum(ser["max_speed_loose"], 1e-12), ".", ms=3, label="max speed, ν < ν_min")
