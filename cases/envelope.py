@@ -10,6 +10,9 @@ in the order of the strain-rate angle). Command line::
 
     twophase envelope [--out DIR] [--phi DEG] [--n N [N ...]] [--cutoff]
 
+It also prints, for each n, the steepest cohesionless slope the envelope stands in plane strain
+(:func:`solids.envelope.plane_strain_friction_angle`; phi only at the critical state).
+
 ``--n`` takes numbers > 1 or the word ``ss`` for sqrt3/(2 sin phi). Without ``--cutoff`` the CSV and
 the solid lines are the envelopes of eq. 3-7 as they stand; the figure adds the tension-cut-off
 envelopes (report section 2.1) dashed where they differ. With ``--cutoff`` the cut-off envelopes
@@ -126,9 +129,18 @@ def draw_envelopes(out_dir, phi_deg=30.0, ns=None, *, tension_cutoff=False):
 
 def command(args) -> int:
     """Run the ``envelope`` subcommand from parsed arguments; returns the exit status (0)."""
+    from solids.envelope import plane_strain_friction_angle
+
     png, csv_path = draw_envelopes(args.out, phi_deg=args.phi, ns=args.n, tension_cutoff=args.cutoff)
     print(f"wrote {png}")
     print(f"wrote {csv_path}")
+    phi = check_range("phi", args.phi, 0, 90, lo_open=True, hi_open=True, unit="deg")
+    print(f"steepest cohesionless slope each envelope stands in plane strain (phi = {phi:g} deg at the "
+          "critical state; solids.envelope.plane_strain_friction_angle):")
+    for v in (DEFAULT_NS if args.n is None else args.n):
+        n = resolve_n(v, phi)
+        angle = plane_strain_friction_angle(phi, n, tension_cutoff=args.cutoff)
+        print(f"  {_label(n, phi)}: {angle:.1f} deg")
     return 0
 
 

@@ -192,7 +192,9 @@ def test_register_adds_the_envelope_subcommand(tmp_path, capsys):
     assert args.func is command
     assert args.func(args) == 0
     assert (tmp_path / "envelope.png").exists() and (tmp_path / "envelope.csv").exists()
-    assert "envelope.png" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "envelope.png" in printed
+    assert "n = 1.03: 32.6 deg" in printed and "n = 5: 90.0 deg" in printed  # the plane-strain slopes
     assert _parser().parse_args(["envelope"]).out == "envelope-out"
 
 
