@@ -274,7 +274,7 @@ def extra_series(model) -> dict:
         extra["inlet_clearance"] = inlet_clearance(model)
         extra["feed_stop"] = stop
         extra["feed_height"] = model.feed.height
-    return {"slope_angle": slope.angle_deg if math.isfinite(slope.angle_deg) else 0.0, "slope_left": nan0(slope.left), "slope_right": nan0(slope.right),
+    return {"slope_angle": _finite(slope.angle_deg), "slope_left": nan0(slope.left), "slope_right": nan0(slope.right),
             "heap_height": slope.height, "runout": runout(P.x, s, length), "fed_mass": fed,
             "deposit_fill": _finite(deposit_fill(P.x, P.volume(mat.density), length, s["dx"], h)),
             "mass_balance": float(P.mass.sum()) - model.initial_mass - fed,
@@ -283,6 +283,7 @@ def extra_series(model) -> dict:
 
 
 def _finite(v):
+    """v, or 0 where it is nan or infinite (series must be finite)."""
     return v if math.isfinite(v) else 0.0
 
 

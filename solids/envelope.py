@@ -164,13 +164,10 @@ def plane_strain_friction_angle(phi_deg, n, *, tension_cutoff=True, model="sriva
     """
     from scipy.optimize import minimize_scalar
 
-    _check(phi_deg, n, model)
-    env = yield_envelope(phi_deg, n, tension_cutoff=tension_cutoff, model=model)
+    env = yield_envelope(phi_deg, n, tension_cutoff=tension_cutoff, model=model)  # checks the arguments
     angle = mobilised_friction_angle(env.S1, env.S2)
     k = int(np.argmax(angle))
     lo, hi = env.theta[max(k - 1, 0)], env.theta[min(k + 1, env.theta.size - 1)]
-    if hi <= lo:
-        return float(angle[k])
 
     def minus_angle(theta):
         S1, S2, _ = envelope_point(theta, phi_deg, n, tension_cutoff=tension_cutoff, model=model)
