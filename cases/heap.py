@@ -122,6 +122,12 @@ SETTINGS = (
             "one filled less has its mass spread over this share (solids/model.py). It is also how full a cell of "
             "landing grains must be to carry stress: below 0.5 the deposit freezes as a skeleton (at 0.25 the "
             "particles' bulk fills 0.28-0.53 of the heap, measured: tests/validation/heap.md)", lo=0.5, hi=1.0),
+    Setting("rest_on_floor", False, "", "grains closer to the no-slip floor than half their spacing do not move into "
+            "it (solids/walls.py rest_on_no_slip); off by default: it helps the gentle pour at dx 0.0125 and hurts "
+            "the default pour at dx 0.025 (tests/validation/heap.md)"),
+    Setting("loaded_transfer", False, "", "a particle of a stress-carrying cell takes its velocity from the faces of "
+            "stress-carrying cells only, not from the freely falling light faces beside a toe or a surface "
+            "(solids/transfers.py grid_to_loaded_particles); off by default (tests/validation/heap.md)"),
     Setting("floor_friction", 30.0, "deg", "floor friction angle (floor = friction)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("dx", 0.025, "m", "grid spacing", lo=0.005, hi=0.1),
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),
@@ -206,7 +212,8 @@ def build(settings: dict):
                         spacing_tolerance=spacing_tolerance(s), hold_at_no_slip=s["hold_at_floor"],
                         dilate_to_critical_state=s["dilate_to_critical_state"],
                         deposit_packing=s["deposit_packing"] or None, loaded_edge=s["loaded_edge"],
-                        full_cell_fill=s["full_cell_fill"], particles=particles)
+                        full_cell_fill=s["full_cell_fill"], particles=particles,
+                        rest_on_no_slip=s["rest_on_floor"], loaded_transfer=s["loaded_transfer"])
     model.case_settings = dict(s)
     return scene, model
 

@@ -5,7 +5,9 @@
     3. walls                  prescribed face velocities (walls, pistons), ghost rules, friction
     4. frictional momentum    the implicit rigid-plastic step (solids/momentum_solve.py), with the
                               yield set from p_c(nu) of report eq. 5 at cells and nodes
-    5. grid -> particles      velocity and APIC gradient; x_p += dt v_p; nu_p *= exp(-dt div v_p)
+    5. grid -> particles      velocity and APIC gradient (opt-in: particles of loaded cells from loaded faces
+                              only; grains touching a no-slip wall not into it); x_p += dt v_p;
+                              nu_p *= exp(-dt div v_p)
     6. walls again            particles that crossed an opening leave (solids/outflow.py), the
                               others are put back inside walls and pistons
 
@@ -33,10 +35,11 @@ from .momentum_solve import PlasticMomentumSolver, WallFriction
 from .outflow import Outflow
 from .particles import Particles, seed_block
 from .strain_rate_operator import StrainRateOperator
-from .transfers import fill_ghosts, grid_to_particles, particles_to_grid
+from .transfers import (fill_ghosts, grid_to_loaded_particles, grid_to_particles, loaded_face_masks,
+                        particles_to_grid)
 from .spacing import compact_loose, displace_particles, spacing_displacement
 from .walls import (SIDES, clamp_particles, friction_faces, ghost_sign, hold_unstressed_at_no_slip, prescribed_faces,
-                    wall_velocities)
+                    rest_on_no_slip, wall_velocities)
 from .yield_set import model_constants
 
 FULL_CELL_FILL = 0.5  # default: a cell whose particles fill at least this share of it counts as full
@@ -73,12 +76,17 @@ class SolidsModel:
     particles standing apart (measured in gentle heap pours: at 0.25 the particles' bulk volumes
     fill 0.28-0.53 of the heap, at 0.1 0.30, at 0.5 0.76-0.97; tests/validation/heap.md), whose
     mass fraction is far below the packing that carries its stress.
+    rest_on_no_slip: a grain closer to a no-slip wall than half its lattice spacing does not move into
+    it, and drops the affine gradient of that component (walls.rest_on_no_slip); off (default).
+    loaded_transfer: a particle of a stress-carrying cell takes its velocity from the faces of
+    stress-carrying cells only (transfers.grid_to_loaded_particles); off (default), from all faces.
+    Both are opt-in settings of the heap case, measured in tests/validation/heap.md.
     """
 
     def __init__(self, scene, penalty=10.0, tol=1e-5, max_iterations=400, particles: Particles | None = None,
                  feed=None, cap_at_cell_packing=False, spacing_tolerance=None, anderson=0, hold_at_no_slip=False,
                  dilate_to_critical_state=False, deposit_packing=None, loaded_edge=False,
-                 full_cell_fill=FULL_CELL_FILL):
+                 full_cell_fill=FULL_CELL_FILL, rest_on_no_slip=False, loaded_transfer=False):
         self.scene = scene
         if not MIN_FULL_CELL_FILL <= full_cell_fill <= 1.0:
             raise InputError(f"full_cell_fill = {full_cell_fill} must lie in [{MIN_FULL_CELL_FILL}, 1]: the share of a "
@@ -92,6 +100,8 @@ class SolidsModel:
         self.deposit_packing = deposit_packing  # None: (nu_min + nu_max)/2
         self.dilate_to_critical_state = dilate_to_critical_state  # dilation ends at nu_c(p), not nu_min
         self.hold_at_no_slip = hold_at_no_slip  # stress-free material moves with a no-slip wall it touches
+        self.rest_on_no_slip = rest_on_no_slip  # grains touching a no-slip wall do not move into it
+        self.loaded_transfer = loaded_transfer  # particles of stressed cells read the loaded faces only
         self.spacing_tolerance = spacing_tolerance  # None: off; else the overlap solids/spacing.py leaves alone
         self.cap_at_cell_packing = cap_at_cell_packing  # see solids/compaction.py
         self.feed = feed  # a solids.feed.Feed (or None): the only source of new particles
@@ -294,6 +304,14 @@ class SolidsModel:
                             ((-1.0, vel["bottom"][0]), (-1.0, -vel["top"][0])))
         self.outflow.open_ghosts(u_pad, v_pad)
         grid_to_particles(P.x, P.y, u_pad, v_pad, g.dx, P.u, P.v, P.cu, P.cv)
+        if self.loaded_transfer:  # a particle of a stress-carrying cell moves with the loaded faces (transfers.py)
+            ic, jc = g.cell_of(P.x, P.y)
+            cell_active = self.solver.active[:op.n_cells].reshape(g.nx, g.ny)
+            grid_to_loaded_particles(P.x, P.y, cell_active[ic, jc], u_pad, v_pad, *loaded_face_masks(cell_active),
+                                     g.dx, P.u, P.v, P.cu, P.cv)
+        if self.rest_on_no_slip:  # grains touching a no-slip wall do not move into it (walls.py)
+            rest_on_no_slip(P.x, P.y, P.u, P.v, P.cu, P.cv, g, self.offsets, self.signs, vel,
+                            0.5 * g.dx / self.scene.particles_per_cell)
         # continuity on the particles with the divergence the momentum step solved for (stage 5b)
         ic, jc = g.cell_of(P.x, P.y)
         stressed = self.solver.active[ic * g.ny + jc]

@@ -238,3 +238,59 @@ def cells_to_particles(xp, yp, c_pad, dx, out):
             for b in range(3):
                 acc += wx[a] * wy[b] * c_pad[bx + a + P, by + b + P]
         out[p] = acc
+
+
+
+def loaded_face_masks(cell_active):
+    """Padded masks (1.0 / 0.0) of the faces that belong to a stress-carrying cell (either side),
+    for grid_to_loaded_particles: u faces (nx+1, ny) and v faces (nx, ny+1), ghosts mirrored."""
+    act = np.asarray(cell_active, dtype=np.float64)
+    nx, ny = act.shape
+    mu = np.zeros((nx + 1, ny))
+    mu[1:] += act
+    mu[:-1] += act
+    mv = np.zeros((nx, ny + 1))
+    mv[:, 1:] += act
+    mv[:, :-1] += act
+    mirror = ((1.0, 0.0), (1.0, 0.0))
+    return (fill_ghosts((mu > 0).astype(np.float64), False, True, mirror, mirror),
+            fill_ghosts((mv > 0).astype(np.float64), True, False, mirror, mirror))
+
+
+@njit(cache=True)
+def grid_to_loaded_particles(xp, yp, loaded, u_pad, v_pad, mask_u_pad, mask_v_pad, dx, up, vp, cup, cvp):
+    """Re-gather, for the particles flagged ``loaded`` (those of a stress-carrying cell), each velocity
+    component from the faces of stress-carrying cells only (masks of loaded_face_masks), the B-spline
+    weights renormalised over them, in place. A particle whose stencil reaches a face of a stress-free
+    cell (a light face at a free surface or a toe, which falls freely by g dt every step) no longer
+    moves with it: it moves with the material that carries its stress, as its continuity equation does
+    (solids/continuity.py). Its affine gradient of that component is dropped (PIC at the edge): the
+    renormalised stencil no longer has the B-spline's exact moments. Particles whose stencil lies
+    wholly on loaded faces keep the values of grid_to_particles. Opt-in (SolidsModel(loaded_transfer)),
+    measured in tests/validation/heap.md."""
+    P = PAD
+    inv = 1.0 / dx
+    for p in range(xp.shape[0]):
+        if not loaded[p]:
+            continue
+        bxf, wxf, _ = _bspline(xp[p] * inv)
+        bxc, wxc, _ = _bspline(xp[p] * inv - 0.5)
+        byf, wyf, _ = _bspline(yp[p] * inv)
+        byc, wyc, _ = _bspline(yp[p] * inv - 0.5)
+        uu = vv = su = sv = 0.0
+        for a in range(3):
+            for b in range(3):
+                w = wxf[a] * wyc[b] * mask_u_pad[bxf + a + P, byc + b + P]
+                su += w
+                uu += w * u_pad[bxf + a + P, byc + b + P]
+                w = wxc[a] * wyf[b] * mask_v_pad[bxc + a + P, byf + b + P]
+                sv += w
+                vv += w * v_pad[bxc + a + P, byf + b + P]
+        if 1e-12 < su < 1.0 - 1e-12:
+            up[p] = uu / su
+            cup[p, 0] = 0.0
+            cup[p, 1] = 0.0
+        if 1e-12 < sv < 1.0 - 1e-12:
+            vp[p] = vv / sv
+            cvp[p, 0] = 0.0
+            cvp[p, 1] = 0.0
