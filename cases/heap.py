@@ -42,6 +42,11 @@ measured, protocol by protocol and grid by grid, and why, is in tests/validation
   the heap behind it pushes out over the floor: the gentle pour with loaded_edge rests in about
   half its pours. A smaller full_cell_fill stopped the toe only by freezing the deposit as a
   skeleton (deposit_fill 0.28-0.53), so values below 0.5 are refused;
+- a light face over a stress-free cell falls by g dt every step and drags the grains beside it;
+  with loaded_transfer (a particle of a stress-carrying cell moves with the loaded faces only) the
+  gentle pour with loaded_edge at dx 0.0125 is in the band and at rest in 9 / 9 / 3 of 9 pours
+  (phi = 20 / 30 / 40; 16 and 17 of 18 for phi = 20 and 30 over two sets); phi = 40 stands too
+  flat (36.5 deg), its deposit filling only 0.66-0.72 of the heap;
 - in plane strain the envelope stands more than phi wherever the material is denser than the
   critical state (solids.envelope.plane_strain_friction_angle: 45.8 deg at phi = 40 for n = 1.03,
   a vertical cut for n = 5 at low p/p_c), so a steep heap lands anywhere between where its last

@@ -9,10 +9,13 @@ import numpy as np
 import pytest
 
 import twophase as tp
+from cases import heap
 from solids.model import SolidsModel
 from solids.particles import Particles
 from solids.transfers import fill_ghosts, grid_to_loaded_particles, grid_to_particles, loaded_face_masks
 from solids.walls import SIDES, rest_on_no_slip
+
+from heap_runs import pour
 
 RHO = 3000.0
 MAT = tp.GranularMaterial(density=RHO, phi_deg=30, n=5, nu_min=0.4, nu_max=0.64, C=0.5 * RHO * 9.81)
@@ -94,3 +97,16 @@ def test_a_particle_of_a_loaded_cell_moves_with_the_loaded_faces_only():
                              up, vp, cu, cv)
     assert vp[0] == pytest.approx(0.0, abs=1e-15) and cv[0].tolist() == [0.0, 0.0]
     assert vp[1] == before[1][1] and cv[1].tolist() == before[3][1].tolist()  # stencil wholly loaded
+
+
+def test_with_loaded_transfer_a_gentle_phi_30_pour_stands_at_phi_and_rests_where_it_crept_without(tmp_path):
+    """The gentle pour with loaded_edge at dx 0.0125, 70 outputs (tests/validation/heap.md, "Light
+    faces"): without loaded_transfer its heap still moved at 8.6e-3 m/s 1 s after the feed (27.1 deg);
+    with it the heap stands at 28.9 deg and is at rest (4e-8 m/s) 0.75 s after the feed. Over nine
+    pours per phi the rule brought phi = 20 and 30 to rest in the band in 9 of 9 each."""
+    common = dict(heap.GENTLE_POUR, dx=0.0125, loaded_edge=True)
+    with_rule = pour(tmp_path / "with", 30.0, 70, loaded_transfer=True, **common)
+    assert heap.at_rest_within(with_rule)
+    assert abs(with_rule.series["slope_angle"][-1] - 30.0) <= 3.0
+    without = pour(tmp_path / "without", 30.0, 70, **common)
+    assert without.series["max_speed"][-1] > 1e-3
