@@ -132,7 +132,9 @@ SETTINGS = (
             "the default pour at dx 0.025 (tests/validation/heap.md)"),
     Setting("loaded_transfer", False, "", "a particle of a stress-carrying cell takes its velocity from the faces of "
             "stress-carrying cells only, not from the freely falling light faces beside a toe or a surface "
-            "(solids/transfers.py grid_to_loaded_particles); off by default (tests/validation/heap.md)"),
+            "(solids/transfers.py grid_to_loaded_particles); measured: the gentle pour with loaded_edge at dx 0.0125 "
+            "rests in the band in 9 of 9 pours at phi = 20 and 30 with it (about half without), 3 of 9 at phi = 40; "
+            "off by default: at dx 0.025 it does not help (tests/validation/heap.md)"),
     Setting("floor_friction", 30.0, "deg", "floor friction angle (floor = friction)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("dx", 0.025, "m", "grid spacing", lo=0.005, hi=0.1),
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),
