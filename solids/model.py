@@ -304,19 +304,17 @@ class SolidsModel:
                             ((-1.0, vel["bottom"][0]), (-1.0, -vel["top"][0])))
         self.outflow.open_ghosts(u_pad, v_pad)
         grid_to_particles(P.x, P.y, u_pad, v_pad, g.dx, P.u, P.v, P.cu, P.cv)
-        if self.loaded_transfer:  # a particle of a stress-carrying cell moves with the loaded faces (transfers.py)
-            ic, jc = g.cell_of(P.x, P.y)
-            cell_active = self.solver.active[:op.n_cells].reshape(g.nx, g.ny)
-            grid_to_loaded_particles(P.x, P.y, cell_active[ic, jc], u_pad, v_pad, *loaded_face_masks(cell_active),
-                                     g.dx, P.u, P.v, P.cu, P.cv)
-        if self.rest_on_no_slip:  # grains touching a no-slip wall do not move into it (walls.py)
-            rest_on_no_slip(P.x, P.y, P.u, P.v, P.cu, P.cv, g, self.offsets, self.signs, vel,
-                            0.5 * g.dx / self.scene.particles_per_cell)
-        # continuity on the particles with the divergence the momentum step solved for (stage 5b)
         ic, jc = g.cell_of(P.x, P.y)
         stressed = self.solver.active[ic * g.ny + jc]
         self.particle_stressed = stressed
         cell_active = self.solver.active[:op.n_cells].reshape(g.nx, g.ny)
+        if self.loaded_transfer:  # a particle of a stress-carrying cell moves with the loaded faces (transfers.py)
+            grid_to_loaded_particles(P.x, P.y, stressed, u_pad, v_pad, *loaded_face_masks(cell_active), g.dx,
+                                     P.u, P.v, P.cu, P.cv)
+        if self.rest_on_no_slip:  # grains touching a no-slip wall do not move into it (walls.py)
+            rest_on_no_slip(P.x, P.y, P.u, P.v, P.cu, P.cv, g, self.offsets, self.signs, vel,
+                            0.5 * g.dx / self.scene.particles_per_cell)
+        # continuity on the particles with the divergence the momentum step solved for (stage 5b)
         self.particle_divergence = particle_divergence(P, ug, vg, cell_active, stressed, g.dx)
         nu_floor = None
         if self.dilate_to_critical_state:  # a dilating particle stops at the critical packing of its cell's p

@@ -240,7 +240,6 @@ def cells_to_particles(xp, yp, c_pad, dx, out):
         out[p] = acc
 
 
-
 def loaded_face_masks(cell_active):
     """Padded masks (1.0 / 0.0) of the faces that belong to a stress-carrying cell (either side),
     for grid_to_loaded_particles: u faces (nx+1, ny) and v faces (nx, ny+1), ghosts mirrored."""

@@ -186,9 +186,9 @@ def rest_on_no_slip(x, y, u, v, cu, cv, grid, offsets, signs, velocities, reach)
     dv/dy = -22 1/s under a face falling at 0.45 m/s)."""
     lo_x, hi_x = offsets["left"], grid.length_x - offsets["right"]
     lo_y, hi_y = offsets["bottom"], grid.length_y - offsets["top"]
-    rules = {"left": (x, u, cu, x < lo_x + reach, 1.0), "right": (x, u, cu, x > hi_x - reach, -1.0),
-             "bottom": (y, v, cv, y < lo_y + reach, 1.0), "top": (y, v, cv, y > hi_y - reach, -1.0)}
-    for side, (_, w, c, touching, inward) in rules.items():
+    rules = {"left": (u, cu, x < lo_x + reach, 1.0), "right": (u, cu, x > hi_x - reach, -1.0),
+             "bottom": (v, cv, y < lo_y + reach, 1.0), "top": (v, cv, y > hi_y - reach, -1.0)}
+    for side, (w, c, touching, inward) in rules.items():
         if signs[side] != -1.0 or not touching.any():
             continue
         wall = inward * velocities[side][0]  # the wall's normal velocity component (m/s)
