@@ -91,12 +91,16 @@ def prescribed_faces(grid, walls, offsets, velocities):
 
 def clamp_particles(x, y, grid, offsets, eps_rel=1e-9):
     """Put particles that crossed a wall (or a piston) back onto it, in place."""
-    dx = grid.dx
-    eps = eps_rel * dx
-    lo_x, hi_x = offsets["left"] + eps, grid.length_x - offsets["right"] - eps
-    lo_y, hi_y = offsets["bottom"] + eps, grid.length_y - offsets["top"] - eps
-    np.clip(x, lo_x, hi_x, out=x)
-    np.clip(y, lo_y, hi_y, out=y)
+    eps = eps_rel * grid.dx
+    lo_x, hi_x, lo_y, hi_y = wall_positions(grid, offsets)
+    np.clip(x, lo_x + eps, hi_x - eps, out=x)
+    np.clip(y, lo_y + eps, hi_y - eps, out=y)
+
+
+def wall_positions(grid, offsets):
+    """x of the left and right walls, y of the bottom and top walls (m), after they have moved
+    ``offsets`` (m) inwards."""
+    return (offsets["left"], grid.length_x - offsets["right"], offsets["bottom"], grid.length_y - offsets["top"])
 
 
 def first_free_cell(side, offset, grid):
@@ -184,8 +188,7 @@ def rest_on_no_slip(x, y, u, v, cu, cv, grid, offsets, signs, velocities, reach)
     (particle -> grid -> particle returns it unchanged), and the grains it drags are pressed onto the
     wall (measured at the toe of a gentle heap pour, dx 0.0125: grains at y = 0 with
     dv/dy = -22 1/s under a face falling at 0.45 m/s)."""
-    lo_x, hi_x = offsets["left"], grid.length_x - offsets["right"]
-    lo_y, hi_y = offsets["bottom"], grid.length_y - offsets["top"]
+    lo_x, hi_x, lo_y, hi_y = wall_positions(grid, offsets)
     rules = {"left": (u, cu, x < lo_x + reach, 1.0), "right": (u, cu, x > hi_x - reach, -1.0),
              "bottom": (v, cv, y < lo_y + reach, 1.0), "top": (v, cv, y > hi_y - reach, -1.0)}
     for side, (w, c, touching, inward) in rules.items():

@@ -19,24 +19,22 @@ slope above phi, stress-free grains on the surface, or grains pulled by a light 
 from __future__ import annotations
 
 import argparse
-import json
 
 import twophase  # noqa: F401  (first, before numpy: its one-thread OpenBLAS default)
-import h5py
 import numpy as np
 
 from cases import heap
 from cases.runner import resolve_settings
 from solids.critical_pressure import critical_pressure_cells
-from twophase.output import complete_checkpoints, read_checkpoint
+from twophase.results import Result
 
 
 def restart(path, steps):
-    with h5py.File(path, "r") as f:
-        settings = resolve_settings(heap, json.loads(f.attrs["settings_json"]))
-        state = read_checkpoint(f, complete_checkpoints(f)[-1]).state
-    _, model = heap.build(settings)
-    model.set_state(state)
+    """The run's model at its last checkpoint, advanced by ``steps`` steps; and the checkpoint's
+    particles with their stress flags, as stored."""
+    run = Result.open(path)
+    _, model = heap.build(resolve_settings(heap, run.settings))
+    model.set_state(run.checkpoint(-1).state)
     stored = model.particles.copy(), model.stressed_particles()
     for _ in range(steps):
         model.advance(model.stable_dt())
