@@ -7,13 +7,15 @@
 A poured heap grows by avalanches, and where the last one stops is sensitive to the step sequence:
 at dx 0.025 changing only the number of outputs (which moves the adaptive CFL steps) moves the final
 slope by several degrees. A single run therefore says little; this script pours the same heap once
-per output count and reports, for each phi, every run (final slope, final max speed, deposit fill, time to rest
-after the feed stops) and the ensemble: mean and standard deviation of the slope, how many runs are
-within phi +- 3 deg, and how many are at rest (max speed < 1e-3 m/s to the end, reached within 1 s
-of the feed stopping), and in how many the heap grew up to the inlet (heap.inlet_clearance below one
-cell: the feed then inserts its rows into the heap, so the slope measures the inlet height). Target (targets.md, "Heaps"; the issue): slope = phi +- 3 deg, at rest within
-1 s. --gentle pours the gentle protocol of cases/heap.py (heap.GENTLE_POUR), whose slope depends far
-less on dx and the step. Draws slope_ensemble.png (every run, the mean +- one standard deviation, the band) and writes
+per output count and reports, for each phi, every run (final slope, final max speed, deposit fill,
+the slope's swing over the second half of the feed, time to rest after the feed stops) and the
+ensemble: mean and standard deviation of the slope, how many runs are within phi +- 3 deg, and how
+many are at rest (max speed < 1e-3 m/s to the end, reached within 1 s of the feed stopping), and in
+how many the heap grew up to the inlet (heap.inlet_clearance below one cell: the feed then inserts
+its rows into the heap, so the slope measures the inlet height). Target (targets.md, "Heaps"; the
+issue): slope = phi +- 3 deg, at rest within 1 s. --gentle pours the gentle protocol of
+cases/heap.py (heap.GENTLE_POUR), whose slope depends far less on dx and the step. Draws
+slope_ensemble.png (every run, the mean +- one standard deviation, the band) and writes
 ensemble.json.
 """
 from __future__ import annotations
@@ -40,6 +42,18 @@ BAND = 3.0  # deg
 REST_SPEED, REST_WITHIN = heap.REST_SPEED, 1.0  # m/s, s after the feed stops
 
 
+def feed_cycle(res):
+    """(least, greatest, mean) of the slope angle (deg) over the second half of the feed: how far the
+    heap swings between avalanches while it is fed (tests/validation/heap.md, "a stick-slip cycle")."""
+    ser = res.series
+    t, a = ser["time"], ser["slope_angle"]
+    stop = heap.feed_stop_time(res)
+    w = (t > 0.5 * stop) & (t <= stop) & np.isfinite(a)
+    if not w.any():
+        return math.nan, math.nan, math.nan
+    return float(a[w].min()), float(a[w].max()), float(a[w].mean())
+
+
 def one_pour(phi, outputs, dx, extra, out):
     t0 = time.perf_counter()
     res = run_case(heap, {"mode": "pour", "phi": phi, "dx": dx, "outputs": outputs, **extra}, out=out,
@@ -51,7 +65,8 @@ def one_pour(phi, outputs, dx, extra, out):
             "feed_stop": stop, "fed_mass": float(ser["fed_mass"][-1]),
             "max_speed": float(ser["max_speed"][-1]), "rest_after_stop": heap.rest_after_feed(res),
             "deposit_fill": float(ser["deposit_fill"][-1]),
-            "at_rest": heap.at_rest_within(res, REST_WITHIN), "wall_s": time.perf_counter() - t0}
+            "at_rest": heap.at_rest_within(res, REST_WITHIN), "feed_cycle": feed_cycle(res),
+            "wall_s": time.perf_counter() - t0}
 
 
 def summary(rows, phi):
@@ -60,7 +75,8 @@ def summary(rows, phi):
     return {"phi": phi, "runs": len(r), "mean": float(s.mean()), "sd": float(s.std()),
             "in_band": int(np.sum(np.abs(s - phi) <= BAND)), "at_rest": int(sum(x["at_rest"] for x in r)),
             "both": int(sum(abs(x["slope"] - phi) <= BAND and x["at_rest"] for x in r)),
-            "inlet_reached": int(sum(x["min_clearance_cells"] < 1.0 for x in r))}
+            "inlet_reached": int(sum(x["min_clearance_cells"] < 1.0 for x in r)),
+            "feed_cycle": [float(np.mean([x["feed_cycle"][k] for x in r])) for k in range(3)]}
 
 
 def main():
@@ -76,7 +92,7 @@ def main():
     extra = {**(heap.GENTLE_POUR if a.gentle else {}), **dict(kv.split("=", 1) for kv in a.set)}
     phis = [float(p) for p in a.phis.split(",")]
     rows = []
-    print(f"{'phi':>4s} {'outputs':>7s} {'slope':>6s} {'vmax':>9s} {'rest':>5s} {'clear':>5s} {'fill':>5s} {'wall s':>6s}",
+    print(f"{'phi':>4s} {'outputs':>7s} {'slope':>6s} {'vmax':>9s} {'rest':>5s} {'clear':>5s} {'fill':>5s} {'cycle':>11s} {'wall s':>6s}",
           flush=True)
     for phi in phis:
         for k in (int(v) for v in a.outputs.split(",")):
@@ -84,7 +100,8 @@ def main():
             rows.append(r)
             rest = "-" if not math.isfinite(r["rest_after_stop"]) else f"{r['rest_after_stop']:.2f}"
             print(f"{phi:4.0f} {k:7d} {r['slope']:6.1f} {r['max_speed']:9.2e} {rest:>5s} {r['min_clearance_cells']:5.1f} "
-                  f"{r['deposit_fill']:5.2f} {r['wall_s']:6.0f}", flush=True)
+                  f"{r['deposit_fill']:5.2f} {r['feed_cycle'][0]:5.1f}-{r['feed_cycle'][1]:<5.1f} {r['wall_s']:6.0f}",
+                  flush=True)
     sums = [summary(rows, phi) for phi in phis]
     label = (["gentle pour"] if a.gentle else []) + a.set
     print(f"\nensemble (dx = {a.dx} m{', ' + ', '.join(label) if label else ''}): slope within +-{BAND:g} deg of phi, "
@@ -92,10 +109,11 @@ def main():
     for s in sums:
         print(f"phi {s['phi']:4.0f}: mean {s['mean']:5.1f} sd {s['sd']:4.1f} deg; in band {s['in_band']}/{s['runs']}, "
               f"at rest {s['at_rest']}/{s['runs']}, both {s['both']}/{s['runs']}; the heap reached the inlet in "
-              f"{s['inlet_reached']}/{s['runs']}")
+              f"{s['inlet_reached']}/{s['runs']}; during the feed's second half the slope swung over "
+              f"{s['feed_cycle'][0]:.1f}-{s['feed_cycle'][1]:.1f} deg (mean {s['feed_cycle'][2]:.1f}), means over the runs")
     print("(clear: the least height of the inlet above the stressed heap under it, in cells; below 1 the feed "
           "inserts rows into the heap; fill: the share of the area under the surface the particles' bulk fills, "
-          "heap_surface.deposit_fill)")
+          "heap_surface.deposit_fill; cycle: the least and greatest slope over the second half of the feed, feed_cycle)")
     out.mkdir(parents=True, exist_ok=True)
     (out / "ensemble.json").write_text(json.dumps({"settings": {"dx": a.dx, **extra}, "runs": rows, "summary": sums},
                                                   indent=1))
