@@ -48,7 +48,7 @@ def feed_cycle(res):
     ser = res.series
     t, a = ser["time"], ser["slope_angle"]
     stop = heap.feed_stop_time(res)
-    w = (t > 0.5 * stop) & (t <= stop) & np.isfinite(a)
+    w = (t > 0.5 * stop) & (t <= stop) & (a > 0.0)  # the series holds 0 where the slope is undefined
     if not w.any():
         return math.nan, math.nan, math.nan
     return float(a[w].min()), float(a[w].max()), float(a[w].mean())
