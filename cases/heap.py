@@ -48,9 +48,9 @@ measured, protocol by protocol and grid by grid, and why, is in tests/validation
   (phi = 20 / 30 / 40; 16 and 17 of 18 for phi = 20 and 30 over two sets); phi = 40 stands too
   flat (36.5 deg): during the feed it swings between about 34 and 57 deg in a stick-slip cycle,
   and its last fall sets the final slope (filling its deposit does not change that);
-- a surface at or above phi slides by Mohr-Coulomb: with c_prime = 0.7 every phi = 40 pour of
-  five stands in the band (39.9-43.0 deg) and four still slide 1 s after the feed, so a pour that
-  rests stands a degree or two below phi;
+- a surface layer at the critical state on a slope at or above phi slides by Mohr-Coulomb: with
+  c_prime = 0.7 7 of 9 phi = 40 pours stand in the band (39.2 deg) and 6 of 9 still slide 1 s
+  after the feed, so a pour that rests mostly stands a degree or two below phi;
 - in plane strain the envelope stands more than phi wherever the material is denser than the
   critical state (solids.envelope.plane_strain_friction_angle: 45.8 deg at phi = 40 for n = 1.03,
   a vertical cut for n = 5 at low p/p_c), so a steep heap lands anywhere between where its last
