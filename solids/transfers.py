@@ -243,17 +243,17 @@ def cells_to_particles(xp, yp, c_pad, dx, out):
 def loaded_face_masks(cell_active):
     """Padded masks (1.0 / 0.0) of the faces that belong to a stress-carrying cell (either side),
     for grid_to_loaded_particles: u faces (nx+1, ny) and v faces (nx, ny+1), ghosts mirrored."""
-    act = np.asarray(cell_active, dtype=np.float64)
+    act = np.asarray(cell_active, dtype=bool)
     nx, ny = act.shape
-    mu = np.zeros((nx + 1, ny))
-    mu[1:] += act
-    mu[:-1] += act
-    mv = np.zeros((nx, ny + 1))
-    mv[:, 1:] += act
-    mv[:, :-1] += act
+    mu = np.zeros((nx + 1, ny), bool)
+    mu[1:] |= act
+    mu[:-1] |= act
+    mv = np.zeros((nx, ny + 1), bool)
+    mv[:, 1:] |= act
+    mv[:, :-1] |= act
     mirror = ((1.0, 0.0), (1.0, 0.0))
-    return (fill_ghosts((mu > 0).astype(np.float64), False, True, mirror, mirror),
-            fill_ghosts((mv > 0).astype(np.float64), True, False, mirror, mirror))
+    return (fill_ghosts(mu.astype(np.float64), False, True, mirror, mirror),
+            fill_ghosts(mv.astype(np.float64), True, False, mirror, mirror))
 
 
 @njit(cache=True)

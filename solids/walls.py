@@ -189,10 +189,13 @@ def rest_on_no_slip(x, y, u, v, cu, cv, grid, offsets, signs, velocities, reach)
     wall (measured at the toe of a gentle heap pour, dx 0.0125: grains at y = 0 with
     dv/dy = -22 1/s under a face falling at 0.45 m/s)."""
     lo_x, hi_x, lo_y, hi_y = wall_positions(grid, offsets)
-    rules = {"left": (u, cu, x < lo_x + reach, 1.0), "right": (u, cu, x > hi_x - reach, -1.0),
-             "bottom": (v, cv, y < lo_y + reach, 1.0), "top": (v, cv, y > hi_y - reach, -1.0)}
-    for side, (w, c, touching, inward) in rules.items():
-        if signs[side] != -1.0 or not touching.any():
+    rules = {"left": (u, cu, x, lo_x, 1.0), "right": (u, cu, x, hi_x, -1.0),
+             "bottom": (v, cv, y, lo_y, 1.0), "top": (v, cv, y, hi_y, -1.0)}
+    for side, (w, c, pos, at, inward) in rules.items():
+        if signs[side] != -1.0:  # not a no-slip wall: its grains are not looked at
+            continue
+        touching = pos < at + reach if inward > 0 else pos > at - reach  # within reach of the wall
+        if not touching.any():
             continue
         wall = inward * velocities[side][0]  # the wall's normal velocity component (m/s)
         w[touching] = np.maximum(w[touching], wall) if inward > 0 else np.minimum(w[touching], wall)

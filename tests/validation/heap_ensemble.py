@@ -42,12 +42,11 @@ BAND = 3.0  # deg
 REST_SPEED, REST_WITHIN = heap.REST_SPEED, 1.0  # m/s, s after the feed stops
 
 
-def feed_cycle(res):
-    """(least, greatest, mean) of the slope angle (deg) over the second half of the feed: how far the
-    heap swings between avalanches while it is fed (tests/validation/heap.md, "a stick-slip cycle")."""
-    ser = res.series
+def feed_cycle(ser, stop):
+    """(least, greatest, mean) of the slope angle (deg) of the series ``ser`` over the second half of
+    the feed, which stops at ``stop`` (s, heap.feed_stop_time): how far the heap swings between
+    avalanches while it is fed (tests/validation/heap.md, "a stick-slip cycle")."""
     t, a = ser["time"], ser["slope_angle"]
-    stop = heap.feed_stop_time(res)
     w = (t > 0.5 * stop) & (t <= stop) & (a > 0.0)  # the series holds 0 where the slope is undefined
     if not w.any():
         return math.nan, math.nan, math.nan
@@ -65,7 +64,7 @@ def one_pour(phi, outputs, dx, extra, out):
             "feed_stop": stop, "fed_mass": float(ser["fed_mass"][-1]),
             "max_speed": float(ser["max_speed"][-1]), "rest_after_stop": heap.rest_after_feed(res),
             "deposit_fill": float(ser["deposit_fill"][-1]),
-            "at_rest": heap.at_rest_within(res, REST_WITHIN), "feed_cycle": feed_cycle(res),
+            "at_rest": heap.at_rest_within(res, REST_WITHIN), "feed_cycle": feed_cycle(ser, stop),
             "wall_s": time.perf_counter() - t0}
 
 
@@ -92,8 +91,8 @@ def main():
     extra = {**(heap.GENTLE_POUR if a.gentle else {}), **dict(kv.split("=", 1) for kv in a.set)}
     phis = [float(p) for p in a.phis.split(",")]
     rows = []
-    print(f"{'phi':>4s} {'outputs':>7s} {'slope':>6s} {'vmax':>9s} {'rest':>5s} {'clear':>5s} {'fill':>5s} {'cycle':>11s} {'wall s':>6s}",
-          flush=True)
+    print(f"{'phi':>4s} {'outputs':>7s} {'slope':>6s} {'vmax':>9s} {'rest':>5s} {'clear':>5s} {'fill':>5s} "
+          f"{'cycle':>11s} {'wall s':>6s}", flush=True)
     for phi in phis:
         for k in (int(v) for v in a.outputs.split(",")):
             r = one_pour(phi, k, a.dx, extra, out / f"phi{phi:g}-outputs{k}")
