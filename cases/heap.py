@@ -51,6 +51,8 @@ measured, protocol by protocol and grid by grid, and why, is in tests/validation
 - a surface layer at the critical state on a slope at or above phi slides by Mohr-Coulomb: with
   c_prime = 0.7 7 of 9 phi = 40 pours stand in the band (39.2 deg) and 6 of 9 still slide 1 s
   after the feed, so a pour that rests mostly stands a degree or two below phi;
+- the band at dx 0.0125 is not converged in dx: at dx 0.00625 the same pour rests but stands at
+  17.1 / 26.5 / 35.5 deg (three pours per phi), flatter through the whole feed;
 - in plane strain the envelope stands more than phi wherever the material is denser than the
   critical state (solids.envelope.plane_strain_friction_angle: 45.8 deg at phi = 40 for n = 1.03,
   a vertical cut for n = 5 at low p/p_c), so a steep heap lands anywhere between where its last
