@@ -74,7 +74,8 @@ def resolve(settings: tuple, given: dict) -> dict:
 STRESS_MODEL_SETTINGS = (
     Setting("model", "srivastava-sundaresan", "", "frictional stress model", choices=("srivastava-sundaresan", "critical-state")),
     Setting("n", 5.0, "", "envelope exponent n of report eq. 6-7", lo=1.0, lo_open=True),
-    Setting("n_rule", "fixed", "", "one n, or MFIX's switch (sqrt(3)/(2 sin phi) dilating, 1.03 compacting)", choices=("fixed", "mfix")),
+    Setting("n_rule", "fixed", "", "one n, MFIX's switch (sqrt(3)/(2 sin phi) dilating, 1.03 compacting), or n "
+            "dilating and 1.03 compacting (mc-compaction)", choices=("fixed", "mfix", "mc-compaction")),
     Setting("c_prime", 0.5, "", "stiffness c' in C = c' rho_s g L, L = 1 m", lo=0.0, lo_open=True),
 )
 

@@ -19,9 +19,11 @@ Variants, chosen by small integer codes so that the kernels stay compiled once:
 
 * ``model``: ``SRIVASTAVA_SUNDARESAN`` (the above) or ``CRITICAL_STATE`` (Schaeffer 1987:
   p = p_c, A = p_c sin phi, whatever the dilation).
-* ``n_rule``: ``N_FIXED`` (one n, the report) or ``N_MFIX`` (MFIX FRICTION_PRINCETON: n =
+* ``n_rule``: ``N_FIXED`` (one n, the report), ``N_MFIX`` (MFIX FRICTION_PRINCETON: n =
   sqrt3/(2 sin phi) where div v >= 0, dilating, and n = 1.03 where div v < 0, compacting; at
-  div v = 0 both give b = 1, so the switch is continuous there).
+  div v = 0 both give b = 1, so the switch is continuous there) or ``N_MC_COMPACTION`` (the given
+  n where div v >= 0 and 1.03 where div v < 0: Srivastava & Sundaresan's compaction exponent
+  under the report's dilation branch, so the cap tip sits at 1.112 p_c, not 2.441 p_c for n = 5).
 * ``cutoff``: the tension cut-off of report section 2.1. With s the largest eigenvalue of
   sqrt2 S/Delta, the largest principal stress is -p + A s; where it is positive A is reduced to
   p/s, which makes it exactly zero (no tensile principal stress, in plane or out of plane).
@@ -48,7 +50,8 @@ MODEL_CODES = {"srivastava-sundaresan": SRIVASTAVA_SUNDARESAN, "critical-state":
 #: n-rule codes
 N_FIXED = 0
 N_MFIX = 1
-N_RULE_CODES = {"fixed": N_FIXED, "mfix": N_MFIX}
+N_MC_COMPACTION = 2
+N_RULE_CODES = {"fixed": N_FIXED, "mfix": N_MFIX, "mc-compaction": N_MC_COMPACTION}
 #: MFIX's exponent for compacting material (Srivastava & Sundaresan 2003)
 N_COMPACTING = 1.03
 
@@ -64,12 +67,14 @@ def shape_exponent(div, sin_phi, n, n_rule):
     """The exponent n of eq. 6-7 at a point with divergence ``div`` (1/s).
 
     n_rule N_FIXED: ``n``. N_MFIX (MFIX FRICTION_PRINCETON): sqrt3/(2 sin phi) for div >= 0
-    (dilating), 1.03 for div < 0 (compacting).
+    (dilating), 1.03 for div < 0 (compacting). N_MC_COMPACTION: ``n`` for div >= 0, 1.03 for div < 0.
     """
     if n_rule == N_MFIX:
         if div < 0.0:
             return N_COMPACTING
         return math.sqrt(3.0) / (2.0 * sin_phi)
+    if n_rule == N_MC_COMPACTION and div < 0.0:
+        return N_COMPACTING
     return n
 
 

@@ -25,7 +25,8 @@ the two in-plane eigenvalues and sigma_zz.
 Variants, all convex:
 - critical-state (Schaeffer 1987): K = {p = p_c, q <= sqrt(2) sin(phi) p_c} — a flat disc;
 - MFIX's switched n: n_dil = sqrt(3)/(2 sin phi) on the dilation branch b < 1 and n_com = 1.03 on the
-  compaction branch b > 1; both branches meet at the critical state with zero slope, so K stays convex;
+  compaction branch b > 1; both branches meet at the critical state with zero slope, so K stays convex
+  (for any pair: "mc-compaction" keeps the report's n on the dilation branch with n_com = 1.03);
 - tension cut-off (report section 2.1): K intersected with the cone of non-tensile stresses
   (every principal value <= 0, tension positive), see project_principal;
 - nu <= nu_min (p_c = 0): K = {0}, the material carries no stress.
@@ -38,6 +39,8 @@ import math
 
 import numpy as np
 from numba import njit
+
+from .frictional_stress import N_COMPACTING
 
 MODEL_SS = 0        # Srivastava–Sundaresan, one n
 MODEL_CRITICAL = 1  # critical-state (Schaeffer)
@@ -318,7 +321,9 @@ def model_constants(material):
     if material.stress_model == "critical-state":
         return sin_phi, 2.0, 2.0, MODEL_CRITICAL, False
     if material.n_rule == "mfix":
-        n_dil, n_com = math.sqrt(3.0) / (2.0 * sin_phi), 1.03
+        n_dil, n_com = math.sqrt(3.0) / (2.0 * sin_phi), N_COMPACTING
+    elif material.n_rule == "mc-compaction":
+        n_dil, n_com = float(material.n), N_COMPACTING
     else:
         n_dil = n_com = float(material.n)
     return sin_phi, n_dil, n_com, MODEL_SS, bool(material.tension_cutoff)

@@ -10,7 +10,7 @@ from hypothesis import assume, given, settings, strategies as st
 
 from solids.critical_pressure import (NU_CAP_FRACTION, critical_pressure, critical_pressure_cells,
                                       critical_pressure_derivative)
-from solids.frictional_stress import (CRITICAL_STATE, N_FIXED, N_MFIX, SRIVASTAVA_SUNDARESAN,
+from solids.frictional_stress import (CRITICAL_STATE, N_FIXED, N_MC_COMPACTION, N_MFIX, SRIVASTAVA_SUNDARESAN,
                                       compaction_ratio, frictional_stress, material_constants,
                                       never_tensile_n, yield_function)
 from solids.kinematics import deviator, node_shear_rate, strain_rate_norm
@@ -216,6 +216,13 @@ def test_mfix_rule_switches_n_by_the_sign_of_the_divergence():
     assert stress(compacting, 5.0, n_rule=N_MFIX) == pytest.approx(stress(compacting, 1.03))
     assert stress(dilating, 5.0, n_rule=N_MFIX) == pytest.approx(stress(dilating, N_SS))
     assert stress((1.0, -1.0, 0.0), 5.0, n_rule=N_MFIX) == pytest.approx(stress((1.0, -1.0, 0.0), 5.0))
+
+
+def test_mc_compaction_rule_takes_1_03_only_where_the_material_compacts():
+    compacting, dilating = (-0.8, 0.1, 0.2), (0.8, -0.1, 0.2)
+    assert stress(compacting, 5.0, n_rule=N_MC_COMPACTION) == pytest.approx(stress(compacting, 1.03))
+    assert stress(dilating, 5.0, n_rule=N_MC_COMPACTION) == pytest.approx(stress(dilating, 5.0))
+    assert stress(compacting, 5.0, n_rule=N_MC_COMPACTION) != pytest.approx(stress(compacting, 5.0))
 
 
 # --- structure of the stress -----------------------------------------------------------------------

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings, strategies as st
 
-from solids.frictional_stress import (CRITICAL_STATE, N_FIXED, N_MFIX, SRIVASTAVA_SUNDARESAN,
+from solids.frictional_stress import (CRITICAL_STATE, N_FIXED, N_MC_COMPACTION, N_MFIX, SRIVASTAVA_SUNDARESAN,
                                       frictional_stress)
 from solids.yield_set import MODEL_CRITICAL, MODEL_SS, model_constants, project_principal, project_stress
 from twophase.scene import GranularMaterial
@@ -25,6 +25,7 @@ p_cs = st.floats(1e-2, 1e5, allow_nan=False)
 # (n_dil, n_com) of the fixed-n envelopes and of MFIX's switched n
 ENVELOPES = [(1.03, 1.03), (N_NEVER_TENSILE, N_NEVER_TENSILE), (2.0, 2.0), (5.0, 5.0)]
 MFIX = (N_NEVER_TENSILE, 1.03)
+MC_COMPACTION = (5.0, 1.03)                  # n_rule "mc-compaction" with n = 5
 
 
 def frob(a):
@@ -111,6 +112,17 @@ def test_point_law_mfix_switched_n_projects_back(theta, psi, t, p_c):
 
 @FAST
 @given(theta=angle, psi=st.floats(-math.pi / 2, math.pi / 2), t=st.floats(0.0, 10.0), p_c=p_cs)
+def test_point_law_mc_compaction_rule_projects_back(theta, psi, t, p_c):
+    e = direction(theta, psi)
+    r = frictional_stress(e[0], e[1], e[2], p_c, SIN_PHI, 5.0, 1e-14, SRIVASTAVA_SUNDARESAN, N_MC_COMPACTION, False)
+    sigma = np.array(r[3:7])
+    x = sigma + t * p_c * np.array([e[0], e[1], 0.0, e[2]])
+    y = proj(x, p_c, *MC_COMPACTION)
+    assert frob(y - sigma) <= 1e-8 * p_c * (1.0 + t), (sigma, y)
+
+
+@FAST
+@given(theta=angle, psi=st.floats(-math.pi / 2, math.pi / 2), t=st.floats(0.0, 10.0), p_c=p_cs)
 def test_point_law_critical_state_projects_back(theta, psi, t, p_c):
     e = direction(theta, psi)
     assume(math.hypot(e[0] - e[1], 2.0 * e[2]) > 1e-6)   # a pure dilation has no deviator direction
@@ -130,8 +142,25 @@ def test_model_constants_of_materials():
     assert model_constants(GranularMaterial(stress_model="critical-state"))[3] == MODEL_CRITICAL
 
 
+def test_mc_compaction_rule_moves_the_cap_tip_and_keeps_the_dilation_branch():
+    """n_rule "mc-compaction": the report's n = 5 where p < p_c, 1.03 where p > p_c. An isotropic
+    compression far beyond the cap projects onto its tip, p = p_c (n/(n-1))^(n-1) (equations.md
+    section 2): 1.112 p_c with n_com = 1.03, against 2.441 p_c for n = 5 throughout. A point that
+    projects onto the dilation side (p < p_c) lands where it does for n = 5 throughout."""
+    m = GranularMaterial(phi_deg=30.0, n=5.0, n_rule="mc-compaction")
+    assert model_constants(m) == pytest.approx((0.5, 5.0, 1.03, MODEL_SS, True))
+    p_c = 100.0
+    squeeze = np.array([-10.0, -10.0, -10.0, 0.0]) * p_c
+    assert -proj(squeeze, p_c, *MC_COMPACTION)[:3].mean() == pytest.approx(p_c * (1.03 / 0.03) ** 0.03, rel=1e-9)
+    assert -proj(squeeze, p_c, 5.0, 5.0)[:3].mean() == pytest.approx(p_c * 1.25 ** 4, rel=1e-9)
+    shear = np.array([-0.2, -0.6, -0.4, 0.5]) * p_c
+    y = proj(shear, p_c, *MC_COMPACTION)
+    assert frob(y - shear) > 0.1 * p_c and -y[:3].mean() < p_c          # outside K, onto the dilation side
+    assert y == pytest.approx(proj(shear, p_c, 5.0, 5.0), abs=1e-9 * p_c)
+
+
 # --- 2. properties of a projection ---------------------------------------------------------
-CASES = [(nd, nc, MODEL_SS, cut) for nd, nc in ENVELOPES + [MFIX] for cut in (False, True)] + [(2.0, 2.0, MODEL_CRITICAL, False)]
+CASES = [(nd, nc, MODEL_SS, cut) for nd, nc in ENVELOPES + [MFIX, MC_COMPACTION] for cut in (False, True)] + [(2.0, 2.0, MODEL_CRITICAL, False)]
 CASE_IDS = [f"n{nd:.3g}-{nc:.3g}-{'crit' if mod else 'ss'}-{'cut' if cut else 'nocut'}" for nd, nc, mod, cut in CASES]
 
 

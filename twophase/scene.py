@@ -16,7 +16,7 @@ from .grid import StaggeredGrid
 
 PHASES = ("solids", "fluid")
 STRESS_MODELS = ("srivastava-sundaresan", "critical-state")
-N_RULES = ("fixed", "mfix")
+N_RULES = ("fixed", "mfix", "mc-compaction")
 WALL_KINDS = ("free-slip", "no-slip", "friction", "inflow", "outflow", "periodic")
 SIDES = ("left", "right", "bottom", "top")
 
@@ -58,7 +58,9 @@ class GranularMaterial:
     stress_model "srivastava-sundaresan" (report eq. 5-7) or "critical-state" (Schaeffer: p = p_c)
     n            the envelope-shape exponent of eq. 6-7, n > 1 (used with n_rule = "fixed")
     n_rule       "fixed": one n throughout (the report); "mfix": n = sqrt(3)/(2 sin phi) where the
-                 material dilates and 1.03 where it compacts (MFIX FRICTION_PRINCETON)
+                 material dilates and 1.03 where it compacts (MFIX FRICTION_PRINCETON);
+                 "mc-compaction": n where it dilates and 1.03 where it compacts (the report's n with
+                 Srivastava & Sundaresan's compaction exponent: the cap stays near Mohr-Coulomb's)
     nu_min       solids fraction below which the material carries no stress
     nu_max       maximum packing, where p_c diverges; 0 <= nu_min < nu_max < 1
     C            critical-pressure scale of eq. 5 (Pa), C = c' rho_s g L in the report; C >= 0
