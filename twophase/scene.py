@@ -56,7 +56,8 @@ class GranularMaterial:
     density      rho_s, the density of the solid material itself (kg/m^3), not the bulk density
     phi_deg      angle of internal friction phi (degrees), 0 < phi < 90
     stress_model "srivastava-sundaresan" (report eq. 5-7) or "critical-state" (Schaeffer: p = p_c)
-    n            the envelope-shape exponent of eq. 6-7, n > 1 (used with n_rule = "fixed")
+    n            the envelope-shape exponent of eq. 6-7, n > 1 (used with n_rule = "fixed", and on
+                 the dilation branch with n_rule = "mc-compaction")
     n_rule       "fixed": one n throughout (the report); "mfix": n = sqrt(3)/(2 sin phi) where the
                  material dilates and 1.03 where it compacts (MFIX FRICTION_PRINCETON);
                  "mc-compaction": n where it dilates and 1.03 where it compacts (the report's n with
