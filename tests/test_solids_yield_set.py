@@ -99,25 +99,18 @@ def test_point_law_stress_plus_normal_projects_back(n, theta, psi, t, p_c):
     assert frob(y - sigma) <= 1e-8 * p_c * (1.0 + t), (sigma, y)
 
 
+@pytest.mark.parametrize("rule, envelope", [(N_MFIX, MFIX), (N_MC_COMPACTION, MC_COMPACTION)],
+                         ids=["mfix", "mc-compaction"])
 @FAST
 @given(theta=angle, psi=st.floats(-math.pi / 2, math.pi / 2), t=st.floats(0.0, 10.0), p_c=p_cs)
-def test_point_law_mfix_switched_n_projects_back(theta, psi, t, p_c):
+def test_point_law_switched_n_projects_back(rule, envelope, theta, psi, t, p_c):
+    """The point law with a switched n (n = 5 given) is a fixed point of the projection onto the
+    set with the same (n_dil, n_com)."""
     e = direction(theta, psi)
-    r = frictional_stress(e[0], e[1], e[2], p_c, SIN_PHI, 5.0, 1e-14, SRIVASTAVA_SUNDARESAN, N_MFIX, False)
+    r = frictional_stress(e[0], e[1], e[2], p_c, SIN_PHI, 5.0, 1e-14, SRIVASTAVA_SUNDARESAN, rule, False)
     sigma = np.array(r[3:7])
     x = sigma + t * p_c * np.array([e[0], e[1], 0.0, e[2]])
-    y = proj(x, p_c, *MFIX)
-    assert frob(y - sigma) <= 1e-8 * p_c * (1.0 + t), (sigma, y)
-
-
-@FAST
-@given(theta=angle, psi=st.floats(-math.pi / 2, math.pi / 2), t=st.floats(0.0, 10.0), p_c=p_cs)
-def test_point_law_mc_compaction_rule_projects_back(theta, psi, t, p_c):
-    e = direction(theta, psi)
-    r = frictional_stress(e[0], e[1], e[2], p_c, SIN_PHI, 5.0, 1e-14, SRIVASTAVA_SUNDARESAN, N_MC_COMPACTION, False)
-    sigma = np.array(r[3:7])
-    x = sigma + t * p_c * np.array([e[0], e[1], 0.0, e[2]])
-    y = proj(x, p_c, *MC_COMPACTION)
+    y = proj(x, p_c, *envelope)
     assert frob(y - sigma) <= 1e-8 * p_c * (1.0 + t), (sigma, y)
 
 
