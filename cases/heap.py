@@ -54,7 +54,7 @@ measured, protocol by protocol and grid by grid, and why, is in tests/validation
 - a looser deposit with Mohr-Coulomb's compaction branch (deposit_packing 0.405, n_rule
   mc-compaction) puts every mean within 0.6 deg of phi (19.4 / 30.9 / 40.3, five pours per phi),
   but half the pours still move 1 s after the feed (at dx 0.00625 its phi = 20 and 30 pours rest
-  in the band, 3 of 3 each, and phi = 40 in 1 of 3, at 37.9 deg);
+  in the band, 3 of 3 each, and phi = 40 in 1 of 5, at 37.5 deg);
 - the band at dx 0.0125 is not converged in dx: at dx 0.00625 the same pour rests but stands at
   17.1 / 26.5 / 35.5 deg (three pours per phi), flatter through the whole feed;
 - in plane strain the envelope stands more than phi wherever the material is denser than the
