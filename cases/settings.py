@@ -8,6 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from twophase.errors import InputError, check_range
+from twophase.scene import N_RULES, STRESS_MODELS
 
 
 @dataclass(frozen=True)
@@ -72,10 +73,10 @@ def resolve(settings: tuple, given: dict) -> dict:
 
 #: The frictional stress model's settings, the same in every solids case (names, units, defaults).
 STRESS_MODEL_SETTINGS = (
-    Setting("model", "srivastava-sundaresan", "", "frictional stress model", choices=("srivastava-sundaresan", "critical-state")),
+    Setting("model", "srivastava-sundaresan", "", "frictional stress model", choices=STRESS_MODELS),
     Setting("n", 5.0, "", "envelope exponent n of report eq. 6-7", lo=1.0, lo_open=True),
     Setting("n_rule", "fixed", "", "one n, MFIX's switch (sqrt(3)/(2 sin phi) dilating, 1.03 compacting), or n "
-            "dilating and 1.03 compacting (mc-compaction)", choices=("fixed", "mfix", "mc-compaction")),
+            "dilating and 1.03 compacting (mc-compaction)", choices=N_RULES),
     Setting("c_prime", 0.5, "", "stiffness c' in C = c' rho_s g L, L = 1 m", lo=0.0, lo_open=True),
 )
 

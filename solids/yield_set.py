@@ -40,7 +40,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .frictional_stress import N_COMPACTING
+from .frictional_stress import N_RULE_CODES, shape_exponent
 
 MODEL_SS = 0        # Srivastava–Sundaresan, one n
 MODEL_CRITICAL = 1  # critical-state (Schaeffer)
@@ -320,12 +320,9 @@ def model_constants(material):
     sin_phi = math.sin(material.phi)
     if material.stress_model == "critical-state":
         return sin_phi, 2.0, 2.0, MODEL_CRITICAL, False
-    if material.n_rule == "mfix":
-        n_dil, n_com = math.sqrt(3.0) / (2.0 * sin_phi), N_COMPACTING
-    elif material.n_rule == "mc-compaction":
-        n_dil, n_com = float(material.n), N_COMPACTING
-    else:
-        n_dil = n_com = float(material.n)
+    # the rule's exponent on each branch, from the point law's own switch (dilating div > 0, compacting < 0)
+    rule, n = N_RULE_CODES[material.n_rule], float(material.n)
+    n_dil, n_com = shape_exponent(1.0, sin_phi, n, rule), shape_exponent(-1.0, sin_phi, n, rule)
     return sin_phi, n_dil, n_com, MODEL_SS, bool(material.tension_cutoff)
 
 
