@@ -78,6 +78,8 @@ def cmd_run(args, parser) -> int:
           f"{result.path.with_suffix('.xdmf').name}")
     for p in getattr(result, "figures", []):
         print(f"wrote {p}")
+    if result.attrs.get("message"):
+        print(f"note: {result.attrs['message']}")
     return 0
 
 

@@ -25,7 +25,7 @@ import math
 import numpy as np
 
 from twophase.errors import BlowUpError, InputError
-from twophase.model import Field
+from twophase.model import Field, SolverStatus
 
 from .compaction import cell_packing, compact_loosest_first
 from .continuity import compacted_fraction, particle_divergence
@@ -211,12 +211,22 @@ class SolidsModel:
     def advance(self, dt: float) -> None:
         """Advance by dt (s), in substeps if the compaction limit asks for them."""
         remaining = dt
+        self._status = SolverStatus(0, 0.0, True)
         while remaining > 1e-14 * max(dt, 1e-300):
             h = min(remaining, self._compaction_dt())
             if h < STALL_FRACTION * dt:
                 self._raise_stall(h)
             self._step_with_retry(h)
             remaining -= h
+            if self.last:  # fold this substep's solve into the step's status
+                st = self._status
+                self._status = SolverStatus(max(st.iterations, self.last["iterations"]),
+                                            max(st.residual, self.last["residual"]),
+                                            st.converged and self.last["converged"])
+
+    def solver_status(self) -> SolverStatus:
+        """How the momentum solves of the last advance() ended (twophase.model.SolverStatus)."""
+        return getattr(self, "_status", SolverStatus(0, 0.0, True))
 
     def _step_with_retry(self, dt):
         nu_max = self.material.nu_max
@@ -249,6 +259,7 @@ class SolidsModel:
 
     def _step(self, dt):
         g, P, mat, op = self.grid, self.particles, self.material, self.op
+        self.last = {}
         if not P.count:  # nothing to move (all left through an opening, or a feed yet to deliver)
             return
         t_new = self.time + dt
@@ -291,7 +302,10 @@ class SolidsModel:
         u = extend_velocity(g, u, solved, ~fixed)  # fringe faces and a few layers of air, from the material
         react = self.solver.reaction(mass, u, u_star, dt)
         self._record_forces(react)
-        self.last = {"iterations": stats.iterations, "converged": stats.converged, "dt": dt}
+        rate = mass * (u - np.concatenate([self.vel_u.ravel(), self.vel_v.ravel()])) / dt
+        self.momentum_rate = (float(rate[:op.n_u].sum()), float(rate[op.n_u:].sum()))  # d(grid momentum)/dt
+        self.last = {"iterations": stats.iterations, "converged": stats.converged, "residual": stats.residual,
+                     "dt": dt}
         # stage 5: grid -> particles
         n_u = op.n_u
         ug = u[:n_u].reshape(g.nx + 1, g.ny)
@@ -383,11 +397,14 @@ class SolidsModel:
         Ru = react[:n_u].reshape(g.nx + 1, g.ny)
         Rv = react[n_u:].reshape(g.nx, g.ny + 1)
         self.reaction_u, self.reaction_v = Ru, Rv
+        # the tangential force of a no-slip or moving wall acts through its ghost velocities, not on a face
+        shear = {s: self.solver.wall_shear(self.op.wall_term(*(1.0 if t == s else 0.0 for t in SIDES)))
+                 for s in SIDES}
         self.wall_force = {
-            "left": (float(Ru[0].sum()), float(Rv[0, 1:-1].sum())),
-            "right": (float(Ru[-1].sum()), float(Rv[-1, 1:-1].sum())),
-            "bottom": (float(Ru[1:-1, 0].sum()), float(Rv[:, 0].sum())),
-            "top": (float(Ru[1:-1, -1].sum()), float(Rv[:, -1].sum())),
+            "left": (float(Ru[0].sum()), float(Rv[0, 1:-1].sum()) + shear["left"]),
+            "right": (float(Ru[-1].sum()), float(Rv[-1, 1:-1].sum()) + shear["right"]),
+            "bottom": (float(Ru[1:-1, 0].sum()) + shear["bottom"], float(Rv[:, 0].sum())),
+            "top": (float(Ru[1:-1, -1].sum()) + shear["top"], float(Rv[:, -1].sum())),
         }
 
     # --- the Model contract ------------------------------------------------------------------
@@ -412,13 +429,14 @@ class SolidsModel:
             "max_speed": float(speed.max()) if P.count else 0.0,
             "max_nu": float(P.nu.max()) if P.count else 0.0,
             "max_mass_fraction": float(self.mass_fraction.max()) if P.count else 0.0,  # solids volume per cell volume
-            "solver_iterations": float(self.last.get("iterations", 0)),
             "particles": float(P.count),
         }
         for s in SIDES:
             fx, fy = self.wall_force[s]
             d[f"force_x_{s}"] = fx
             d[f"force_y_{s}"] = fy
+        rate = getattr(self, "momentum_rate", (0.0, 0.0))
+        d["momentum_rate_x"], d["momentum_rate_y"] = rate
         return d
 
     def fields(self) -> dict:

@@ -174,10 +174,14 @@ class Anderson:
 
 @dataclass
 class SolveStats:
+    """iterations; converged (residual <= tol); primal_residual |B u + e0 - gamma|max (1/s);
+    velocity_change |u_k - u_(k-1)|max (m/s); residual: the larger of the two as velocities
+    (the primal times dx) over the step's velocity scale, the figure compared with tol."""
     iterations: int
     converged: bool
     primal_residual: float
     velocity_change: float
+    residual: float = math.inf
 
 
 class PlasticMomentumSolver:
@@ -221,6 +225,7 @@ class PlasticMomentumSolver:
         # points are active when they carry stress and the faces they read are known (by default all of
         # them; with loaded_edge their own rows', the averages taken over loaded neighbours only)
         unknown_cols = ((~fixed) & ~free).astype(np.float64)
+        self._edge = (unknown_cols, p_c_points > 0.0)  # this step's edge, for wall_shear()
         if self.loaded_edge:
             B, e0, complete = op.at_material(unknown_cols, p_c_points > 0.0, e0)
         else:  # every face a point reads, through its averages too, must be known
@@ -268,6 +273,7 @@ class PlasticMomentumSolver:
         alpha = self.relaxation
         lam_rows = np.zeros(3 * op.n_points)
         u_a = u_full[idx].copy()
+        self.history = []  # per iteration: (residual, primal, velocity change, r)
         stats = SolveStats(0, False, math.inf, math.inf)
         accel = Anderson(self.anderson) if self.anderson > 0 and n_act else None
 
@@ -321,8 +327,9 @@ class PlasticMomentumSolver:
                 self.lam_wall[ok] = new
             primal = float(np.abs((eps_pts - gam[:, [0, 1, 3]])[active]).max()) if n_act else 0.0
             scale = velocity_scale + float(np.abs(u_a).max() if len(u_a) else 0.0)
-            stats = SolveStats(it, False, primal, du)
-            if du <= self.tol * scale and primal * op.dx <= self.tol * scale:
+            stats = SolveStats(it, False, primal, du, max(du, primal * op.dx) / scale)
+            self.history.append((stats.residual, primal * op.dx / scale, du / scale, r))
+            if stats.residual <= self.tol:
                 stats.converged = True
                 break
             if gam_prev is not None and n_act:
@@ -345,6 +352,17 @@ class PlasticMomentumSolver:
         u[idx] = u_a
         self.active = active
         return u, stats, free
+
+    def wall_shear(self, e0_unit):
+        """Tangential force per unit depth (N/m) that a wall exerts on the material through the
+        ghost velocities beyond it (a no-slip or moving wall), for the wall term e0_unit of a unit
+        wall velocity (StrainRateOperator.wall_term). The affine strain rate B u + e0 is unchanged by a
+        common translation of the material and that wall, B 1 + e0_unit = 0 on the wall's shear
+        rows, so by virtual power the wall's force on the material is sigma^T W e0_unit."""
+        op = self.op
+        if self.loaded_edge:
+            e0_unit = op.at_material(*self._edge, e0_unit)[1]
+        return float((op.row_weight * op.to_rows(self.lam[:, [0, 1, 3]])) @ e0_unit)
 
     def reaction(self, mass, u, u_star, dt):
         """Force per unit depth (N/m) that the boundary exerts on each face: M (u - u*)/dt + B^T W sigma.

@@ -22,6 +22,17 @@ class Field:
     units: str = ""
 
 
+@dataclass(frozen=True)
+class SolverStatus:
+    """How the iterative solve(s) of the last ``advance`` ended: the most iterations any of its
+    solves took, the largest final residual (relative: the quantity the solver compares with its
+    tolerance, so converged means residual <= tolerance), and whether every solve converged."""
+
+    iterations: int
+    residual: float
+    converged: bool
+
+
 @runtime_checkable
 class Model(Protocol):
     """What the time loop needs from a physics model. Times in s."""
@@ -39,6 +50,10 @@ class Model(Protocol):
 
     def fields(self) -> dict[str, Field]:
         """Fields written at every output (``/fields/<name>``)."""
+
+    # Optional: a model whose step runs an iterative solve also has
+    #     def solver_status(self) -> SolverStatus
+    # describing the last call of advance(); the loop records it (twophase.simulation).
 
     def check(self) -> str | None:
         """None while the state is physical; otherwise a message naming where and what failed

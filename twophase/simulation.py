@@ -16,6 +16,12 @@ Checkpoints are written at the first output at or after each multiple of
 ``scene.time.checkpoint_interval`` (none when it is 0), and always at the end. A run continued with
 :meth:`Simulation.restart` takes the same steps as the uninterrupted run, so its results are
 identical bit for bit: the dt sequence depends only on the model state and the time.
+
+A model whose step runs an iterative solve reports how it ended (``model.solver_status()``, a
+twophase.model.SolverStatus). The loop records, at every output, ``solver_iterations`` (the most
+iterations of a step since the last output), ``solver_residual`` (the largest final relative
+residual since then) and ``unconverged_steps`` (steps so far whose solve stopped short of its
+tolerance). A run that finishes with unconverged steps says so in the file's ``message``.
 """
 from __future__ import annotations
 
@@ -34,6 +40,7 @@ from .results import Result
 from .scene import Scene
 
 LOOP_SERIES = ("time", "step", "dt")
+SOLVER_SERIES = ("solver_iterations", "solver_residual", "unconverged_steps")
 
 
 def _version() -> str:
@@ -91,6 +98,9 @@ class Simulation:
         self._resumed = False
         self._good = None  # (time, step, n_outputs, state, rng) of the last output
         self._good_saved = False
+        self.unconverged_steps = 0  # steps whose solve stopped short of its tolerance, so far
+        self._iterations = 0  # the most iterations of a step since the last output
+        self._residual = 0.0  # the largest final residual since the last output
 
     # --- continuing a run ------------------------------------------------------------------
     @classmethod
@@ -110,6 +120,8 @@ class Simulation:
         _set_rng_state(model, cp.rng_state)
         sim = cls(scene, model, writer=out, progress=progress, extra_series=extra_series)
         sim.step = cp.step
+        if "unconverged_steps" in out.file["series"] and cp.n_outputs > 0:
+            sim.unconverged_steps = int(out.file["series"]["unconverged_steps"][cp.n_outputs - 1])
         sim._resumed = True
         sim._good = (cp.time, cp.step, cp.n_outputs, cp.state, cp.rng_state)
         sim._good_saved = True
@@ -164,6 +176,7 @@ class Simulation:
                         self._stop(str(err))
                     self.step += 1
                     self.last_dt = max(self.last_dt, dt)
+                    self._record_solve()
                     if not model.time > t:
                         self._stop(f"the time did not advance from t = {t!r} s with dt = {dt!r} s")
                     problem = model.check()
@@ -182,7 +195,7 @@ class Simulation:
                     next_cp = self._next_checkpoint_time(model.time)
             if not self._good_saved:
                 self._checkpoint_good()
-            out.set_status("finished", "", steps=self.step)
+            out.set_status("finished", self.convergence_message(), steps=self.step)
         except KeyboardInterrupt:
             # keep the last output's state so that the run can be continued from it
             if self._good is not None and not self._good_saved:
@@ -195,6 +208,24 @@ class Simulation:
                 bar.close()
             out.close()
         return Result.open(out.path)
+
+    def _record_solve(self) -> None:
+        """Fold the model's report on the last step's solve into the output's figures."""
+        report = getattr(self.model, "solver_status", None)
+        if report is None:
+            return
+        st = report()
+        self._iterations = max(self._iterations, int(st.iterations))
+        self._residual = max(self._residual, float(st.residual))
+        if not st.converged:
+            self.unconverged_steps += 1
+
+    def convergence_message(self) -> str:
+        """'' when every step's solve converged; else one line saying how many did not."""
+        if not self.unconverged_steps:
+            return ""
+        return (f"{self.unconverged_steps} of {self.step} steps ended with the solve unconverged (at its "
+                f"iteration cap): figures from those steps are not converged results")
 
     def _stable_dt(self, t: float) -> float:
         try:
@@ -241,6 +272,9 @@ class Simulation:
             if clash:
                 raise ValueError(f"extra series repeat model diagnostics: {sorted(clash)}")
             extra.update(more)
+        if hasattr(model, "solver_status"):
+            extra.update({"solver_iterations": float(self._iterations), "solver_residual": self._residual,
+                          "unconverged_steps": float(self.unconverged_steps)})
         clash = set(extra) & set(LOOP_SERIES)
         if clash:
             raise ValueError(f"series names {sorted(clash)} are reserved for the loop")
@@ -255,6 +289,7 @@ class Simulation:
         self._good = (t, self.step, k + 1, state, _rng_state(model))
         self._good_saved = False
         self.last_dt = 0.0
+        self._iterations, self._residual = 0, 0.0
 
     def _checkpoint_good(self) -> int:
         t, step, n_outputs, state, rng = self._good
