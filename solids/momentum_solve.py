@@ -47,6 +47,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numba import njit, prange
 
+from .augmented_newton import NewtonProblem, newton_solve
 from .yield_set import MODEL_CRITICAL, project_critical_state, project_stress_warm
 
 BALANCE_EVERY = 20  # iterations between residual-balancing checks of the penalty r
@@ -193,8 +194,10 @@ class PlasticMomentumSolver:
     loaded_edge: which points carry stress at the material's edge (solids/strain_rate_operator.py)
     """
 
-    def __init__(self, op, constants, tol=1e-5, max_iterations=400, relaxation=1.6, anderson=0, loaded_edge=False):
+    def __init__(self, op, constants, tol=1e-5, max_iterations=400, relaxation=1.6, anderson=0, loaded_edge=False,
+                 method="alg2"):
         self.op = op
+        self.method = method  # "alg2" or "newton" (solids/augmented_newton.py)
         self.loaded_edge = loaded_edge  # the edge rule of solids/strain_rate_operator.py
         self.anderson = anderson  # depth m of the Anderson acceleration (0: plain ALG2)
         self.relaxation = relaxation
@@ -210,7 +213,7 @@ class PlasticMomentumSolver:
         self.B = op.B  # the operator of the last step (StrainRateOperator.at_material)
 
     def solve(self, mass, u_star, fixed, u_fixed, p_c_points, e0, dt, r, friction: WallFriction | None = None,
-              velocity_scale=1.0, mass_floor=0.0, kappa_points=None):
+              velocity_scale=1.0, mass_floor=0.0, kappa_points=None, u_guess=None):
         """One implicit step. mass, u_star: per face (kg per unit depth, m/s); fixed: bool per
         face (Dirichlet), u_fixed its values; p_c_points: critical pressure at points (Pa), 0 where
         the material carries no stress. Faces lighter than mass_floor (the thin fringe that the
@@ -252,6 +255,28 @@ class PlasticMomentumSolver:
             wf = pos[friction.faces]
             ok = wf >= 0
             nf = int(ok.sum())
+        if self.method == "newton":
+            lam = self.lam
+            lam[~active] = 0.0
+            fr = None
+            if nf:
+                fr = (wf[ok], friction.length[ok], friction.U[ok], friction.normal_point[ok],
+                      friction.normal_comp[ok], friction.tan_delta[ok])
+                self.lam_wall_free = self.lam_wall[ok].copy()
+            prob = NewtonProblem(Ba, e_fixed, op.point_weight[active], diag, u_star[idx], np.flatnonzero(active),
+                                 p_c_points, kappa, fr)
+            u0 = (u_guess if u_guess is not None else u_star)[idx]
+            u_a, steps, conv, res, self.history = newton_solve(self, prob, u0, r, velocity_scale,
+                                                               max_newton=self.max_iterations)
+            if nf:
+                self.lam_wall[ok] = self.lam_wall_free
+            stats = SolveStats(steps, conv, res, 0.0, res)
+            self.r = r
+            self.stats = stats
+            u = u_full.copy()
+            u[idx] = u_a
+            self.active = active
+            return u, stats, free
         BtWB = (BtW @ Ba).tocsc()
         r *= self.r_factor  # the balance found in earlier steps
 
