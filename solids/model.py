@@ -38,6 +38,7 @@ from .strain_rate_operator import StrainRateOperator
 from .transfers import (fill_ghosts, grid_to_loaded_particles, grid_to_particles, loaded_face_masks,
                         particles_to_grid)
 from .spacing import compact_loose, displace_particles, spacing_displacement
+from .velocity_memory import advected_velocity
 from .walls import (SIDES, clamp_particles, friction_faces, ghost_sign, hold_unstressed_at_no_slip, prescribed_faces,
                     rest_on_no_slip, wall_velocities)
 from .yield_set import model_constants
@@ -46,6 +47,7 @@ FULL_CELL_FILL = 0.5  # default: a cell whose particles fill at least this share
 MIN_FULL_CELL_FILL = 0.5  # below it a deposit freezes as a skeleton (the docstring of SolidsModel)
 FRINGE_MASS_FRACTION = 0.1  # faces lighter than this share of a face at nu_min are surface fringe
 STALL_FRACTION = 1e-6  # a compaction-limited substep this much shorter than asked for stops the run
+MEMORY_KEYS = ("u", "v", "had_mass_u", "had_mass_v", "dt")  # the velocity memory in the restart state
 COMPACTION_FRACTION = 0.5  # largest share of the remaining log-gap ln(nu_max/nu_p) one step may close
 
 
@@ -81,12 +83,17 @@ class SolidsModel:
     loaded_transfer: a particle of a stress-carrying cell takes its velocity from the faces of
     stress-carrying cells only (transfers.grid_to_loaded_particles); off (default), from all faces.
     Both are opt-in settings of the heap case, measured in tests/validation/heap.md.
+    velocity_memory: the step starts from the last solved grid velocity carried with the material
+    (solids/velocity_memory.py) instead of the particles' P2G, whose round trip smooths the velocity
+    once a step (off: P2G).
+    method: the momentum solver, "alg2" or "newton" (solids/momentum_solve.py, solids/augmented_newton.py).
     """
 
     def __init__(self, scene, penalty=10.0, tol=1e-5, max_iterations=400, particles: Particles | None = None,
                  feed=None, cap_at_cell_packing=False, spacing_tolerance=None, anderson=0, hold_at_no_slip=False,
                  dilate_to_critical_state=False, deposit_packing=None, loaded_edge=False,
-                 full_cell_fill=FULL_CELL_FILL, rest_on_no_slip=False, loaded_transfer=False):
+                 full_cell_fill=FULL_CELL_FILL, rest_on_no_slip=False, loaded_transfer=False, velocity_memory=False,
+                 method="alg2"):
         self.scene = scene
         if not MIN_FULL_CELL_FILL <= full_cell_fill <= 1.0:
             raise InputError(f"full_cell_fill = {full_cell_fill} must lie in [{MIN_FULL_CELL_FILL}, 1]: the share of a "
@@ -105,6 +112,7 @@ class SolidsModel:
         self.spacing_tolerance = spacing_tolerance  # None: off; else the overlap solids/spacing.py leaves alone
         self.cap_at_cell_packing = cap_at_cell_packing  # see solids/compaction.py
         self.feed = feed  # a solids.feed.Feed (or None): the only source of new particles
+        self.carry_velocity = velocity_memory  # start a step from the last solved velocity (velocity_memory.py)
         self.grid = scene.grid()
         self.material = scene.solids
         self.gravity = np.array(scene.gravity)
@@ -131,7 +139,7 @@ class SolidsModel:
                                      self.signs["bottom"], self.signs["top"])
         self.solver = PlasticMomentumSolver(self.op, model_constants(self.material), tol=tol,
                                             max_iterations=max_iterations, anderson=anderson,
-                                            loaded_edge=loaded_edge)
+                                            loaded_edge=loaded_edge, method=method)
         self.offsets = {s: 0.0 for s in SIDES}
         self.last = {}
         self.wall_force = {s: (0.0, 0.0) for s in SIDES}
@@ -147,6 +155,11 @@ class SolidsModel:
         self.mass_u, self.mass_v = mu, mv
         self.vel_u = np.divide(pu, mu, out=np.zeros_like(pu), where=mu > 0)
         self.vel_v = np.divide(pv, mv, out=np.zeros_like(pv), where=mv > 0)
+        memory = getattr(self, "velocity_memory", None)
+        if memory is not None:  # the last solved velocity carried with the material (solids/velocity_memory.py)
+            uo, vo, ok_u, ok_v = advected_velocity(*memory[:4], self.grid.dx, memory[4])
+            np.copyto(self.vel_u, uo, where=ok_u & (mu > 0))
+            np.copyto(self.vel_v, vo, where=ok_v & (mv > 0))
         self.mass_fraction = mc / (rho * g.cell_volume)  # solids volume per cell volume (mass-based)
         self.fill = vc / g.cell_volume  # the particles' bulk volume per cell volume
         self.nu = np.divide(mc / rho, np.maximum(vc, self.full_cell_fill * g.cell_volume), out=np.zeros_like(mc))
@@ -232,7 +245,8 @@ class SolidsModel:
         nu_max = self.material.nu_max
         for attempt in range(4):
             saved = (self.particles.copy(), self.solver.lam.copy(), self.solver.gamma.copy(), dict(self.offsets),
-                     self.particle_divergence.copy(), getattr(self, "particle_stressed", None))
+                     self.particle_divergence.copy(), getattr(self, "particle_stressed", None),
+                     getattr(self, "velocity_memory", None))
             saved_outflow = self.outflow.get_state()
             self._step(dt)
             P = self.particles
@@ -249,7 +263,7 @@ class SolidsModel:
             k = int(np.flatnonzero(bad)[0])
             where = f"particle at x={P.x[k]:.4g} m, y={P.y[k]:.4g} m"
             (self.particles, self.solver.lam, self.solver.gamma, self.offsets, self.particle_divergence,
-             self.particle_stressed) = saved
+             self.particle_stressed, self.velocity_memory) = saved
             self.outflow.set_state(saved_outflow)
             self._grid_state()
             dt *= 0.25
@@ -311,6 +325,8 @@ class SolidsModel:
         ug = u[:n_u].reshape(g.nx + 1, g.ny)
         vg = u[n_u:].reshape(g.nx, g.ny + 1)
         self.grid_u, self.grid_v = ug, vg
+        if self.carry_velocity:  # the next step's start velocity: this one, carried with the material
+            self.velocity_memory = (ug.copy(), vg.copy(), self.mass_u > 0, self.mass_v > 0, dt)
         s = self.signs
         u_pad = fill_ghosts(ug, False, True, ((-1.0, vel["left"][0]), (-1.0, -vel["right"][0])),
                             ((s["bottom"], vel["bottom"][1]), (s["top"], vel["top"][1])))
@@ -480,6 +496,10 @@ class SolidsModel:
         st["penalty_factor"] = np.array(self.solver.r_factor)
         st["wall_traction"] = self.solver.lam_wall.copy()
         st["wall_slip"] = self.solver.gamma_wall.copy()
+        memory = getattr(self, "velocity_memory", None)
+        if memory is not None:
+            for name, a in zip(MEMORY_KEYS, memory):
+                st[f"velocity_memory/{name}"] = np.array(a)
         st["offsets"] = np.array([self.offsets[s] for s in SIDES])
         st["time"] = np.array(self.time)
         st["step_count"] = np.array(self.step_count)
@@ -498,6 +518,11 @@ class SolidsModel:
             self.solver.r_factor = float(st["penalty_factor"])
             self.solver.lam_wall = np.array(st["wall_traction"], dtype=np.float64)
             self.solver.gamma_wall = np.array(st["wall_slip"], dtype=np.float64)
+        self.velocity_memory = None
+        if f"velocity_memory/{MEMORY_KEYS[0]}" in st:
+            u, v, hu, hv, dt = (np.array(st[f"velocity_memory/{k}"]) for k in MEMORY_KEYS)
+            self.velocity_memory = (u.astype(np.float64), v.astype(np.float64), hu.astype(bool), hv.astype(bool),
+                                    float(dt))
         self.offsets = {s: float(v) for s, v in zip(SIDES, st["offsets"])}
         self.time = float(st["time"])
         self.step_count = int(st["step_count"])
