@@ -78,6 +78,10 @@ SETTINGS = (
     Setting("outputs", 20, "", "number of outputs over the run", lo=1, hi=10000),
     Setting("penalty", 10.0, "", "ALG2 penalty r in units of rho_s nu_max dx^2/dt", lo=0.0, lo_open=True),
     Setting("tol", 1e-5, "", "ALG2 relative tolerance", lo=0.0, hi=0.1, lo_open=True),
+    Setting("max_iterations", 10000, "", "ALG2 iteration cap per step (a step at the cap is recorded unconverged)",
+            lo=1, hi=10 ** 7),
+    Setting("velocity_memory", True, "", "start each step from the last solved velocity carried with the soil "
+            "(false: from the particles)"),
 )
 
 
@@ -109,8 +113,8 @@ def build(settings: dict):
                   blocks=blocks,
                   particles_per_cell=s["particles_per_cell"],
                   time=TimeControl(end_time=end_time, dt=s["dt"], cfl=s["cfl"], output_interval=end_time / s["outputs"]))
-    model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"],
-                        spacing_tolerance=spacing_tolerance(s))
+    model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], max_iterations=s["max_iterations"],
+                        spacing_tolerance=spacing_tolerance(s), velocity_memory=s["velocity_memory"])
     model.case_depth = H
     model.case_speed = V
     model.case_gamma = effective_unit_weight(rows, s["density"], H)
