@@ -32,6 +32,21 @@ def test_mass_conserved_and_nu_below_nu_max(runs):
         assert res.series["max_mass_fraction"].max() < float(res.settings["nu_max"])
 
 
+def test_wall_forces_balance_gravity_and_the_momentum_rate(runs):
+    """Newton's second law for the whole bed at every output: the recorded boundary reactions (the
+    pushing wall, the far wall, the rough floor's shear) plus the weight equal the rate of change of
+    the grid momentum, to 1 % of the wall's thrust."""
+    for res in runs.values():
+        s = res.series
+        sides = ("left", "right", "bottom", "top")
+        fx = sum(s[f"force_x_{k}"] for k in sides)
+        fy = sum(s[f"force_y_{k}"] for k in sides) - pep.G * s["solids_mass"]
+        scale = np.abs(s["force_x_left"][1:]).max()
+        assert scale > 0
+        assert np.all(np.abs(fx - s["momentum_rate_x"])[1:] <= 0.01 * scale)
+        assert np.all(np.abs(fy - s["momentum_rate_y"])[1:] <= 0.01 * scale)
+
+
 def test_series_and_figures_written(runs):
     res = runs[0.4]
     s = res.series
