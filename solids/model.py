@@ -39,8 +39,8 @@ from .transfers import (fill_ghosts, grid_to_loaded_particles, grid_to_particles
                         particles_to_grid)
 from .spacing import compact_loose, displace_particles, spacing_displacement
 from .velocity_memory import advected_velocity
-from .walls import (SIDES, clamp_particles, friction_faces, ghost_sign, hold_unstressed_at_no_slip, prescribed_faces,
-                    rest_on_no_slip, wall_velocities)
+from .walls import (SIDES, clamp_particles, face_walls, friction_faces, ghost_sign, hold_unstressed_at_no_slip,
+                    prescribed_faces, rest_on_no_slip, wall_velocities)
 from .yield_set import model_constants
 
 FULL_CELL_FILL = 0.5  # default: a cell whose particles fill at least this share of it counts as full
@@ -409,19 +409,20 @@ class SolidsModel:
             self.particle_stressed = np.concatenate([self.particle_stressed, np.zeros(new.count, bool)])
 
     def _record_forces(self, react):
+        """Each wall's force on the material (N/m): the reactions of the faces it acts on (those it
+        prescribes, interior ones too once it has moved inwards, and a friction wall's tangential
+        faces), plus, for a no-slip or moving wall, the tangential force through its ghost
+        velocities, read by virtual power."""
         g, n_u = self.grid, self.op.n_u
         Ru = react[:n_u].reshape(g.nx + 1, g.ny)
         Rv = react[n_u:].reshape(g.nx, g.ny + 1)
         self.reaction_u, self.reaction_v = Ru, Rv
-        # the tangential force of a no-slip or moving wall acts through its ghost velocities, not on a face
-        shear = {s: self.solver.wall_shear(self.op.wall_term(*(1.0 if t == s else 0.0 for t in SIDES)))
-                 for s in SIDES}
-        self.wall_force = {
-            "left": (float(Ru[0].sum()), float(Rv[0, 1:-1].sum()) + shear["left"]),
-            "right": (float(Ru[-1].sum()), float(Rv[-1, 1:-1].sum()) + shear["right"]),
-            "bottom": (float(Ru[1:-1, 0].sum()) + shear["bottom"], float(Rv[:, 0].sum())),
-            "top": (float(Ru[1:-1, -1].sum()) + shear["top"], float(Rv[:, -1].sum())),
-        }
+        own_u, own_v = face_walls(g, self.scene.boundaries, self.offsets)
+        self.wall_force = {}
+        for k, s in enumerate(SIDES):
+            shear = self.solver.wall_shear(self.op.wall_term(*(1.0 if t == s else 0.0 for t in SIDES)))
+            fx, fy = float(Ru[own_u == k].sum()), float(Rv[own_v == k].sum())
+            self.wall_force[s] = (fx, fy + shear) if s in ("left", "right") else (fx + shear, fy)
 
     # --- the Model contract ------------------------------------------------------------------
     def cell_pressure(self):

@@ -41,52 +41,70 @@ def wall_velocities(boundaries, t):
     return out
 
 
+def _wall_rows(grid, side, d):
+    """The faces wall `side`, moved inwards by d (m), prescribes: (normal, tangential) boolean masks
+    along its axis — over u-face x (left/right) or v-face y (bottom/top) for the normal velocity, over
+    the cell centres of the other component for the tangential one."""
+    n_norm, dx = (grid.nx if side in ("left", "right") else grid.ny), grid.dx
+    faces = np.arange(n_norm + 1) * dx
+    centres = (np.arange(n_norm) + 0.5) * dx
+    half = 0.5 * dx * (d > 0)
+    if side in ("left", "bottom"):
+        return faces <= d + half, centres < d
+    length = n_norm * dx
+    return faces >= length - d - half, centres > length - d
+
+
 def prescribed_faces(grid, walls, offsets, velocities):
     """Boolean masks and values of the prescribed face velocities, for u and v faces.
 
     offsets: {side: distance (m) the wall has moved inwards}; velocities: from wall_velocities."""
-    nx, ny, dx = grid.nx, grid.ny, grid.dx
+    fix_u, val_u, fix_v, val_v, _, _ = _prescribe(grid, offsets, velocities)
+    return fix_u, val_u, fix_v, val_v
+
+
+def face_walls(grid, boundaries, offsets):
+    """Which wall acts on each face: int arrays over u and v faces, the index in SIDES or -1. A wall
+    owns the faces it prescribes (a corner face goes to the wall that prescribes it last, as its
+    value does in prescribed_faces) and, if it is a friction wall, the tangential faces in front of
+    it (friction_faces)."""
+    zero = {side: (0.0, 0.0) for side in SIDES}
+    own_u, own_v = _prescribe(grid, offsets, zero)[4:]
+    for k, side in enumerate(SIDES):
+        if boundaries.side(side).kind != "friction":
+            continue
+        first = first_free_cell(side, offsets.get(side, 0.0), grid)
+        if side in ("left", "right"):
+            rows = own_v[first, 1:-1]
+        else:
+            rows = own_u[1:-1, first]
+        rows[rows < 0] = k
+    return own_u, own_v
+
+
+def _prescribe(grid, offsets, velocities):
+    nx, ny = grid.nx, grid.ny
     fix_u = np.zeros((nx + 1, ny), bool)
     fix_v = np.zeros((nx, ny + 1), bool)
     val_u = np.zeros((nx + 1, ny))
     val_v = np.zeros((nx, ny + 1))
-    xf = np.arange(nx + 1) * dx
-    xc = (np.arange(nx) + 0.5) * dx
-    yf = np.arange(ny + 1) * dx
-    yc = (np.arange(ny) + 0.5) * dx
-    L, H = nx * dx, ny * dx
-    for side in SIDES:
+    own_u = np.full((nx + 1, ny), -1)
+    own_v = np.full((nx, ny + 1), -1)
+    for k, side in enumerate(SIDES):
         Un, Ut = velocities[side]
-        d = offsets[side]
-        if side == "left":
-            m_norm = xf <= d + 0.5 * dx * (d > 0)
-            m_tan = xc < d
-            fix_u[m_norm, :] = True
-            val_u[m_norm, :] = Un
-            fix_v[m_tan, :] = True
-            val_v[m_tan, :] = Ut
-        elif side == "right":
-            m_norm = xf >= L - d - 0.5 * dx * (d > 0)
-            m_tan = xc > L - d
-            fix_u[m_norm, :] = True
-            val_u[m_norm, :] = -Un
-            fix_v[m_tan, :] = True
-            val_v[m_tan, :] = Ut
-        elif side == "bottom":
-            m_norm = yf <= d + 0.5 * dx * (d > 0)
-            m_tan = yc < d
-            fix_v[:, m_norm] = True
-            val_v[:, m_norm] = Un
-            fix_u[:, m_tan] = True
-            val_u[:, m_tan] = Ut
+        m_norm, m_tan = _wall_rows(grid, side, offsets[side])
+        sign = 1.0 if side in ("left", "bottom") else -1.0  # the normal velocity points inwards
+        if side in ("left", "right"):
+            norm = (fix_u, val_u, own_u, np.s_[m_norm, :])
+            tan = (fix_v, val_v, own_v, np.s_[m_tan, :])
         else:
-            m_norm = yf >= H - d - 0.5 * dx * (d > 0)
-            m_tan = yc > H - d
-            fix_v[:, m_norm] = True
-            val_v[:, m_norm] = -Un
-            fix_u[:, m_tan] = True
-            val_u[:, m_tan] = Ut
-    return fix_u, val_u, fix_v, val_v
+            norm = (fix_v, val_v, own_v, np.s_[:, m_norm])
+            tan = (fix_u, val_u, own_u, np.s_[:, m_tan])
+        for (fix, val, own, where), value in ((norm, sign * Un), (tan, Ut)):
+            fix[where] = True
+            val[where] = value
+            own[where] = k
+    return fix_u, val_u, fix_v, val_v, own_u, own_v
 
 
 def clamp_particles(x, y, grid, offsets, eps_rel=1e-9):
