@@ -2,7 +2,7 @@
 validation run, not a test.
 
     python tests/validation/chute_flow.py [--phis 30,40] [--betas 28,36] [--dxs 0.025,0.0125,0.00625]
-                                          [--out runs/chute-flow]
+                                          [--velocity-memory] [--out runs/chute-flow]
 
 For each (phi, beta) pair (the lists pair up) and each dx, a long layer 0.05 m thick slides down a
 rough floor tilted by beta, from 0.3 m/s (tests/chute_runs.py). It prints the acceleration of its
@@ -10,7 +10,9 @@ middle, the basal friction mu that implies (a = g (sin beta - mu cos beta)), the
 sigma_xy / -sigma_yy of the sheared bottom row, and the two predictions: mu = sin phi, the report's
 critical state sheared parallel to the floor (equations.md section 4, property 1; Davis 1968 with no
 dilatancy), and mu = tan phi, a Coulomb sliding plane. With beta between atan(sin phi) and phi the
-first predicts a layer that speeds up, the second one that stops. Writes chute_flow.json and
+first predicts a layer that speeds up, the second one that stops. It also prints the floor's recorded
+shear over the layer's normal weight ("floor"). --velocity-memory starts each step from the carried
+velocity instead of the particles' (docs/solver-consistency.md). Writes chute_flow.json and
 chute_flow.png (mu against dx for each pair, with sin phi and tan phi).
 
 Why it matters (tests/validation/heap.md, "The heap's angle"): an avalanche at the critical state keeps
@@ -43,6 +45,7 @@ def main():
     ap.add_argument("--phis", default="30,40")
     ap.add_argument("--betas", default="28,36", help="one slope (deg) per phi")
     ap.add_argument("--dxs", default="0.025,0.0125,0.00625")
+    ap.add_argument("--velocity-memory", action="store_true", help="start each step from the carried velocity")
     ap.add_argument("--out", default="runs/chute-flow")
     a = ap.parse_args()
     phis = [float(v) for v in a.phis.split(",")]
@@ -50,20 +53,20 @@ def main():
     if len(phis) != len(betas):
         raise SystemExit("--phis and --betas must have the same number of values")
     rows = []
-    print(f"{'phi':>4s} {'beta':>5s} {'dx':>8s} {'accel':>7s} {'mu':>6s} {'basal':>6s} {'pred sin':>8s} {'pred tan':>8s} "
+    print(f"{'phi':>4s} {'beta':>5s} {'dx':>8s} {'accel':>7s} {'mu':>6s} {'basal':>6s} {'floor':>6s} {'pred sin':>8s} {'pred tan':>8s} "
           f"{'sin phi':>7s} {'tan phi':>7s} {'wall s':>6s}", flush=True)
     for phi, beta in zip(phis, betas):
         s, t = math.sin(math.radians(phi)), math.tan(math.radians(phi))
         for dx in (float(v) for v in a.dxs.split(",")):
             t0 = time.perf_counter()
-            r = flowing_layer(phi, beta, dx=dx)
+            r = flowing_layer(phi, beta, dx=dx, velocity_memory=a.velocity_memory)
             r.update(phi=phi, beta=beta, dx=dx, wall_s=time.perf_counter() - t0,
                      predicted_sin=predicted_acceleration(beta, s), predicted_tan=predicted_acceleration(beta, t))
             rows.append(r)
             print(f"{phi:4.0f} {beta:5.1f} {dx:8.5f} {r['acceleration']:+7.3f} {r['mu']:6.3f} {r['basal_ratio']:6.3f} "
-                  f"{r['predicted_sin']:+8.3f} {r['predicted_tan']:+8.3f} {s:7.3f} {t:7.3f} {r['wall_s']:6.0f}", flush=True)
+                  f"{r['floor_ratio']:6.3f} {r['predicted_sin']:+8.3f} {r['predicted_tan']:+8.3f} {s:7.3f} {t:7.3f} {r['wall_s']:6.0f}", flush=True)
     print("(accel: m/s^2 of the layer's middle; mu: the basal friction it implies; basal: sigma_xy/-sigma_yy of the "
-          "sheared bottom row; pred sin / tan: the acceleration for mu = sin phi / tan phi; atan(sin phi) = "
+          "sheared bottom row; floor: the floor's shear over the normal weight; pred sin / tan: the acceleration for mu = sin phi / tan phi; atan(sin phi) = "
           + ", ".join(f"{critical_state_flow_angle(p):.1f}" for p in phis) + " deg)")
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
