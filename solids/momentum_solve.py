@@ -270,13 +270,7 @@ class PlasticMomentumSolver:
                                                                max_newton=self.max_iterations)
             if nf:
                 self.lam_wall[ok] = self.lam_wall_free
-            stats = SolveStats(steps, conv, res, 0.0, res)
-            self.r = r
-            self.stats = stats
-            u = u_full.copy()
-            u[idx] = u_a
-            self.active = active
-            return u, stats, free
+            return self._finish(r, SolveStats(steps, conv, res, 0.0, res), u_full, idx, u_a, active, free)
         BtWB = (BtW @ Ba).tocsc()
         r *= self.r_factor  # the balance found in earlier steps
 
@@ -371,11 +365,15 @@ class PlasticMomentumSolver:
                         continue
             if accel is not None:
                 set_state_vector(accel.step(x_in, state_vector()))
+        return self._finish(r, stats, u_full, idx, u_a, active, free)
+
+    def _finish(self, r, stats, u_full, idx, u_a, active, free):
+        """Keep the step's penalty, statistics and active set; return (u on every face, stats, free)."""
         self.r = r
         self.stats = stats
+        self.active = active
         u = u_full.copy()
         u[idx] = u_a
-        self.active = active
         return u, stats, free
 
     def wall_shear(self, e0_unit):
