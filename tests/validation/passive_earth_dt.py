@@ -5,8 +5,8 @@
                                                 [--set velocity_memory=false ...]
 
 For each model the case runs at the CFL step (dt = 0, the adaptive step: |v| dt + |g| dt^2 <= cfl dx,
-and at most half the 0.05 s output interval) and at fixed steps CFL/d for each divisor d, plus any
---dts given. The case is quasi-static and rate independent, so Kp(S/H) must not depend on dt. Prints,
+cut to land on each 0.05 s output: 40 steps, 0.025 s on average) and at fixed steps CFL/d for each
+divisor d, plus any --dts given. The case is quasi-static and rate independent, so Kp(S/H) must not depend on dt. Prints,
 per run: steps, wall time, mean and largest solver iterations, unconverged steps, the mean Kp over
 S/H 0.05-0.1 and over 0.02-0.1, and the largest difference of the run's Kp(S/H) from the smallest
 step's over S/H 0.02-0.1; then the dt -> 0 limit estimated from the two smallest steps (first-order
@@ -25,7 +25,7 @@ from cases import passive_earth_pressure as pep
 from cases.runner import run_case
 
 MODELS = {"n5": {}, "critical-state": {"model": "critical-state"}}
-CFL_DT = 0.025  # the adaptive step of the case (half its output interval; the CFL limit is larger)
+CFL_DT = 0.025  # the mean adaptive step of the case (s): two steps per 0.05 s output
 
 
 def kp_curve(res):
