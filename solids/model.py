@@ -113,6 +113,7 @@ class SolidsModel:
         self.cap_at_cell_packing = cap_at_cell_packing  # see solids/compaction.py
         self.feed = feed  # a solids.feed.Feed (or None): the only source of new particles
         self.carry_velocity = velocity_memory  # start a step from the last solved velocity (velocity_memory.py)
+        self.carried_velocity = None  # (u, v, had_mass_u, had_mass_v, dt) of the last solve, when carried
         self.grid = scene.grid()
         self.material = scene.solids
         self.gravity = np.array(scene.gravity)
@@ -155,7 +156,7 @@ class SolidsModel:
         self.mass_u, self.mass_v = mu, mv
         self.vel_u = np.divide(pu, mu, out=np.zeros_like(pu), where=mu > 0)
         self.vel_v = np.divide(pv, mv, out=np.zeros_like(pv), where=mv > 0)
-        memory = getattr(self, "velocity_memory", None)
+        memory = self.carried_velocity
         if memory is not None:  # the last solved velocity carried with the material (solids/velocity_memory.py)
             uo, vo, ok_u, ok_v = advected_velocity(*memory[:4], self.grid.dx, memory[4])
             np.copyto(self.vel_u, uo, where=ok_u & (mu > 0))
@@ -246,7 +247,7 @@ class SolidsModel:
         for attempt in range(4):
             saved = (self.particles.copy(), self.solver.lam.copy(), self.solver.gamma.copy(), dict(self.offsets),
                      self.particle_divergence.copy(), getattr(self, "particle_stressed", None),
-                     getattr(self, "velocity_memory", None))
+                     self.carried_velocity)
             saved_outflow = self.outflow.get_state()
             self._step(dt)
             P = self.particles
@@ -263,7 +264,7 @@ class SolidsModel:
             k = int(np.flatnonzero(bad)[0])
             where = f"particle at x={P.x[k]:.4g} m, y={P.y[k]:.4g} m"
             (self.particles, self.solver.lam, self.solver.gamma, self.offsets, self.particle_divergence,
-             self.particle_stressed, self.velocity_memory) = saved
+             self.particle_stressed, self.carried_velocity) = saved
             self.outflow.set_state(saved_outflow)
             self._grid_state()
             dt *= 0.25
@@ -326,7 +327,7 @@ class SolidsModel:
         vg = u[n_u:].reshape(g.nx, g.ny + 1)
         self.grid_u, self.grid_v = ug, vg
         if self.carry_velocity:  # the next step's start velocity: this one, carried with the material
-            self.velocity_memory = (ug.copy(), vg.copy(), self.mass_u > 0, self.mass_v > 0, dt)
+            self.carried_velocity = (ug.copy(), vg.copy(), self.mass_u > 0, self.mass_v > 0, dt)
         s = self.signs
         u_pad = fill_ghosts(ug, False, True, ((-1.0, vel["left"][0]), (-1.0, -vel["right"][0])),
                             ((s["bottom"], vel["bottom"][1]), (s["top"], vel["top"][1])))
@@ -497,9 +498,8 @@ class SolidsModel:
         st["penalty_factor"] = np.array(self.solver.r_factor)
         st["wall_traction"] = self.solver.lam_wall.copy()
         st["wall_slip"] = self.solver.gamma_wall.copy()
-        memory = getattr(self, "velocity_memory", None)
-        if memory is not None:
-            for name, a in zip(MEMORY_KEYS, memory):
+        if self.carried_velocity is not None:
+            for name, a in zip(MEMORY_KEYS, self.carried_velocity):
                 st[f"velocity_memory/{name}"] = np.array(a)
         st["offsets"] = np.array([self.offsets[s] for s in SIDES])
         st["time"] = np.array(self.time)
@@ -519,10 +519,10 @@ class SolidsModel:
             self.solver.r_factor = float(st["penalty_factor"])
             self.solver.lam_wall = np.array(st["wall_traction"], dtype=np.float64)
             self.solver.gamma_wall = np.array(st["wall_slip"], dtype=np.float64)
-        self.velocity_memory = None
+        self.carried_velocity = None
         if f"velocity_memory/{MEMORY_KEYS[0]}" in st:
             u, v, hu, hv, dt = (np.array(st[f"velocity_memory/{k}"]) for k in MEMORY_KEYS)
-            self.velocity_memory = (u.astype(np.float64), v.astype(np.float64), hu.astype(bool), hv.astype(bool),
+            self.carried_velocity = (u.astype(np.float64), v.astype(np.float64), hu.astype(bool), hv.astype(bool),
                                     float(dt))
         self.offsets = {s: float(v) for s, v in zip(SIDES, st["offsets"])}
         self.time = float(st["time"])

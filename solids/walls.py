@@ -83,6 +83,7 @@ def face_walls(grid, boundaries, offsets):
 
 
 def _prescribe(grid, offsets, velocities):
+    """prescribed_faces' masks and values, and which side set each face (face_walls)."""
     nx, ny = grid.nx, grid.ny
     fix_u = np.zeros((nx + 1, ny), bool)
     fix_v = np.zeros((nx, ny + 1), bool)

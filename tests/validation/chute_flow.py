@@ -53,8 +53,8 @@ def main():
     if len(phis) != len(betas):
         raise SystemExit("--phis and --betas must have the same number of values")
     rows = []
-    print(f"{'phi':>4s} {'beta':>5s} {'dx':>8s} {'accel':>7s} {'mu':>6s} {'basal':>6s} {'floor':>6s} {'pred sin':>8s} {'pred tan':>8s} "
-          f"{'sin phi':>7s} {'tan phi':>7s} {'wall s':>6s}", flush=True)
+    print(f"{'phi':>4s} {'beta':>5s} {'dx':>8s} {'accel':>7s} {'mu':>6s} {'basal':>6s} {'floor':>6s} "
+          f"{'pred sin':>8s} {'pred tan':>8s} {'sin phi':>7s} {'tan phi':>7s} {'wall s':>6s}", flush=True)
     for phi, beta in zip(phis, betas):
         s, t = math.sin(math.radians(phi)), math.tan(math.radians(phi))
         for dx in (float(v) for v in a.dxs.split(",")):

@@ -6,8 +6,8 @@
 
 For each model the case runs at the CFL step (dt = 0, the adaptive step: |v| dt + |g| dt^2 <= cfl dx,
 cut to land on each 0.05 s output: 40 steps, 0.025 s on average) and at fixed steps CFL/d for each
-divisor d, plus any --dts given. The case is quasi-static and rate independent, so Kp(S/H) must not depend on dt. Prints,
-per run: steps, wall time, mean and largest solver iterations, unconverged steps, the mean Kp over
+divisor d, plus any --dts given. The case is quasi-static and rate independent, so Kp(S/H) must not
+depend on dt. Prints, per run: steps, wall time, mean and largest solver iterations, unconverged steps, the mean Kp over
 S/H 0.05-0.1 and over 0.02-0.1, and the largest difference of the run's Kp(S/H) from the smallest
 step's over S/H 0.02-0.1; then the dt -> 0 limit estimated from the two smallest steps (first-order
 extrapolation). Draws kp_dt.png: Kp(S/H) for every step, one panel per model.
