@@ -25,7 +25,7 @@ import math
 import numpy as np
 
 from twophase.grid import StaggeredGrid
-from twophase.model import Field
+from twophase.model import Field, SolverStatus
 from twophase.scene import FluidMaterial, Scene
 
 from .advection import momentum_advection
@@ -81,6 +81,7 @@ class FluidModel:
         self.v = grid.zeros("v")
         self.pressure = grid.zeros("cell")
         self.pressure_iterations = 0
+        self._status = SolverStatus(0, 0.0, True)  # how the last advance()'s pressure solves ended
         beta = 1.0 / material.density
         self.pressure_solver = PressureSolver(grid, np.full(grid.shape("u"), beta), np.full(grid.shape("v"), beta),
                                               boundaries.pressure_kinds(), amg=amg)
@@ -126,8 +127,17 @@ class FluidModel:
 
     def _project(self, u, v, h, p0):
         p = project(u, v, self.pressure_solver, h, p0, divergence_tol=self.divergence_tol)
-        self.pressure_iterations += self.pressure_solver.last_iterations
+        ps = self.pressure_solver
+        self.pressure_iterations += ps.last_iterations
+        st = self._status
+        self._status = SolverStatus(max(st.iterations, ps.last_iterations), max(st.residual, ps.last_residual),
+                                    st.converged and ps.converged)
         return p
+
+    def solver_status(self) -> SolverStatus:
+        """How the pressure solves of the last advance() ended: the most CG iterations of a stage, the
+        largest relative residual, and whether both converged (twophase.model.SolverStatus)."""
+        return self._status
 
     def stable_dt(self) -> float:
         """The fixed step if one was given, else the CFL and viscous limit of timestep.py (s)."""
@@ -145,6 +155,7 @@ class FluidModel:
         t0, t1 = self.time, self.time + dt
         bc = self.boundaries
         self.pressure_iterations = 0
+        self._status = SolverStatus(0, 0.0, True)
         au, av = self.tendency(self.u, self.v, t0)
         u1 = self.u + dt * au
         v1 = self.v + dt * av
