@@ -77,9 +77,11 @@ SETTINGS = (
     Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
     Setting("outputs", 20, "", "number of outputs over the run", lo=1, hi=10000),
     Setting("penalty", 10.0, "", "ALG2 penalty r in units of rho_s nu_max dx^2/dt", lo=0.0, lo_open=True),
-    Setting("tol", 1e-5, "", "ALG2 relative tolerance", lo=0.0, hi=0.1, lo_open=True),
-    Setting("max_iterations", 10000, "", "ALG2 iteration cap per step (a step at the cap is recorded unconverged)",
-            lo=1, hi=10 ** 7),
+    Setting("solver", "alg2", "", "momentum solver: alg2 (augmented Lagrangian) or newton (multipliers with a "
+            "semismooth Newton inner solve)", choices=("alg2", "newton")),
+    Setting("tol", 1e-5, "", "relative tolerance of the momentum solve", lo=0.0, hi=0.1, lo_open=True),
+    Setting("max_iterations", 10000, "", "iteration cap per step (ALG2 iterations or Newton steps; a step at the "
+            "cap is recorded unconverged)", lo=1, hi=10 ** 7),
     Setting("velocity_memory", True, "", "start each step from the last solved velocity carried with the soil "
             "(false: from the particles)"),
 )
@@ -114,7 +116,8 @@ def build(settings: dict):
                   particles_per_cell=s["particles_per_cell"],
                   time=TimeControl(end_time=end_time, dt=s["dt"], cfl=s["cfl"], output_interval=end_time / s["outputs"]))
     model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], max_iterations=s["max_iterations"],
-                        spacing_tolerance=spacing_tolerance(s), velocity_memory=s["velocity_memory"])
+                        spacing_tolerance=spacing_tolerance(s), velocity_memory=s["velocity_memory"],
+                        method=s["solver"])
     model.case_depth = H
     model.case_speed = V
     model.case_gamma = effective_unit_weight(rows, s["density"], H)
