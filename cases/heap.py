@@ -129,31 +129,15 @@ SETTINGS = (
     *STRESS_MODEL_SETTINGS,
     Setting("phi", 30.0, "deg", "angle of internal friction", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("floor", "no-slip", "", "the floor: no-slip, or Coulomb friction of angle floor_friction", choices=("no-slip", "friction")),
-    Setting("hold_at_floor", True, "", "stress-free grains touching the no-slip floor stick to it (solids/walls.py "
-            "hold_unstressed_at_no_slip; measured: without it the toe of a phi = 20 pour creeps at 5.2e-3 to 2.6e-2 m/s "
-            "in 5 of 6 pours)"),
-    Setting("dilate_to_critical_state", True, "", "a dilating particle stops at the critical packing nu_c(p) of its "
-            "cell's pressure, not at nu_min (solids/continuity.py; off: one long step can dilate sheared material to "
-            "nu_min, where it carries no stress)"),
+    Setting("hold_at_floor", True, "", "stress-free grains touching the no-slip floor stick to it (solids/walls.py)"),
+    Setting("dilate_to_critical_state", True, "", "a dilating particle stops at the critical packing nu_c(p) of its cell, not at nu_min"),
     Setting("deposit_packing", 0.0, "", "packing at which landed stress-free material starts to carry stress "
             "(solids/continuity.py): 0 for the mid packing (nu_min + nu_max)/2, else nu_min < deposit_packing < nu_max",
             lo=0.0, hi=1.0, hi_open=True),
-    Setting("loaded_edge", False, "", "at the heap's surface the averaged strain rates come from the stress-carrying "
-            "neighbours only and a node's packing from its densest cell (solids/strain_rate_operator.py); measured: a "
-            "20 deg wedge at phi = 30, n = 1.03, dx 0.025 is at rest to 4e-10 m/s with it, creeps at 4.8e-3 m/s without; "
-            "off by default: it moves the default pour's slopes (tests/validation/heap.md)"),
-    Setting("full_cell_fill", 0.5, "", "a cell whose particles fill at least this share of it has their packing; "
-            "one filled less has its mass spread over this share (solids/model.py). It is also how full a cell of "
-            "landing grains must be to carry stress: below 0.5 the deposit freezes as a skeleton (at 0.25 the "
-            "particles' bulk fills 0.28-0.53 of the heap, measured: tests/validation/heap.md)", lo=0.5, hi=1.0),
-    Setting("rest_on_floor", False, "", "grains closer to the no-slip floor than half their spacing do not move into "
-            "it (solids/walls.py rest_on_no_slip); off by default: it helps the gentle pour at dx 0.0125 and hurts "
-            "the default pour at dx 0.025 (tests/validation/heap.md)"),
-    Setting("loaded_transfer", False, "", "a particle of a stress-carrying cell takes its velocity from the faces of "
-            "stress-carrying cells only, not from the freely falling light faces beside a toe or a surface "
-            "(solids/transfers.py grid_to_loaded_particles); measured: the gentle pour with loaded_edge at dx 0.0125 "
-            "rests in the band in 9 of 9 pours at phi = 20 and 30 with it (about half without), 3 of 9 at phi = 40; "
-            "off by default: at dx 0.025 it does not help (tests/validation/heap.md)"),
+    Setting("loaded_edge", False, "", "at the surface, strain rates from stress-carrying neighbours only (solids/strain_rate_operator.py)"),
+    Setting("full_cell_fill", 0.5, "", "share of a cell its particles must fill to have their own packing, and to carry stress", lo=0.5, hi=1.0),
+    Setting("rest_on_floor", False, "", "grains closer to the no-slip floor than half their spacing do not move into it"),
+    Setting("loaded_transfer", False, "", "a stress-carrying particle takes its velocity from stress-carrying faces only"),
     Setting("floor_friction", 30.0, "deg", "floor friction angle (floor = friction)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("dx", 0.025, "m", "grid spacing", lo=0.005, hi=0.1),
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),

@@ -59,9 +59,7 @@ SETTINGS = (
     Setting("dx", 0.04, "m", "grid spacing (report: 0.02)", lo=0.005, hi=0.1),
     Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step; report: 1e-4)", lo=0.0),
     Setting("cfl", 0.5, "", "CFL number of the adaptive step", lo=0.0, hi=1.0, lo_open=True),
-    Setting("wall_speed", 0.05, "m/s", "speed of the wall into the soil (experiment 2.7e-4). Quasi-static here: "
-            "over the whole Kp(S/H) curve 0.05 and 0.0125 agree within 2.4%, 0.0125 and 0.003125 within 0.4% "
-            "(measured, dx 0.04)", lo=0.0, lo_open=True),
+    Setting("wall_speed", 0.05, "m/s", "speed of the wall into the soil (experiment: 2.7e-4)", lo=0.0, lo_open=True),
     Setting("end_displacement", 0.1, "", "run until S/H reaches this", lo=0.0, hi=0.5, lo_open=True),
     Setting("depth", 0.5, "m", "soil depth H", lo=0.05, hi=5.0),
     Setting("length", 2.0, "m", "container length", lo=0.1, hi=20.0),
@@ -82,8 +80,6 @@ SETTINGS = (
     Setting("tol", 1e-5, "", "relative tolerance of the momentum solve", lo=0.0, hi=0.1, lo_open=True),
     Setting("max_iterations", 10000, "", "iteration cap per step (ALG2 iterations or Newton steps; a step at the "
             "cap is recorded unconverged)", lo=1, hi=10 ** 7),
-    Setting("velocity_memory", True, "", "start each step from the last solved velocity carried with the soil "
-            "(false: from the particles)"),
 )
 
 
@@ -116,7 +112,7 @@ def build(settings: dict):
                   particles_per_cell=s["particles_per_cell"],
                   time=TimeControl(end_time=end_time, dt=s["dt"], cfl=s["cfl"], output_interval=end_time / s["outputs"]))
     model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], max_iterations=s["max_iterations"],
-                        spacing_tolerance=spacing_tolerance(s), velocity_memory=s["velocity_memory"],
+                        spacing_tolerance=spacing_tolerance(s), velocity_memory=True,
                         method=s["solver"])
     model.case_depth = H
     model.case_speed = V

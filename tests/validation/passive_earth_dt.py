@@ -2,7 +2,7 @@
 
     python tests/validation/passive_earth_dt.py [--dx 0.04] [--models n5,critical-state]
                                                 [--divisors 1,4,16] [--dts 1e-4] [--out runs/passive-dt]
-                                                [--set velocity_memory=false ...]
+                                                [--set tol=1e-6 ...]
 
 For each model the case runs at the CFL step (dt = 0, the adaptive step: |v| dt + |g| dt^2 <= cfl dx,
 cut to land on each 0.05 s output: 40 steps, 0.025 s on average) and at fixed steps CFL/d for each
