@@ -25,7 +25,7 @@ import math
 import numpy as np
 
 from twophase.grid import StaggeredGrid
-from twophase.model import Field, SolverStatus
+from twophase.model import NO_SOLVE, Field, SolverStatus
 from twophase.scene import FluidMaterial, Scene
 
 from .advection import momentum_advection
@@ -81,7 +81,7 @@ class FluidModel:
         self.v = grid.zeros("v")
         self.pressure = grid.zeros("cell")
         self.pressure_iterations = 0
-        self._status = SolverStatus(0, 0.0, True)  # how the last advance()'s pressure solves ended
+        self._status = NO_SOLVE  # how the last advance()'s pressure solves ended
         beta = 1.0 / material.density
         self.pressure_solver = PressureSolver(grid, np.full(grid.shape("u"), beta), np.full(grid.shape("v"), beta),
                                               boundaries.pressure_kinds(), amg=amg)
@@ -129,9 +129,7 @@ class FluidModel:
         p = project(u, v, self.pressure_solver, h, p0, divergence_tol=self.divergence_tol)
         ps = self.pressure_solver
         self.pressure_iterations += ps.last_iterations
-        st = self._status
-        self._status = SolverStatus(max(st.iterations, ps.last_iterations), max(st.residual, ps.last_residual),
-                                    st.converged and ps.converged)
+        self._status = self._status.then(ps.last_iterations, ps.last_residual, ps.converged)
         return p
 
     def solver_status(self) -> SolverStatus:
@@ -155,7 +153,7 @@ class FluidModel:
         t0, t1 = self.time, self.time + dt
         bc = self.boundaries
         self.pressure_iterations = 0
-        self._status = SolverStatus(0, 0.0, True)
+        self._status = NO_SOLVE
         au, av = self.tendency(self.u, self.v, t0)
         u1 = self.u + dt * au
         v1 = self.v + dt * av

@@ -25,7 +25,7 @@ import math
 import numpy as np
 
 from twophase.errors import BlowUpError, InputError
-from twophase.model import Field, SolverStatus
+from twophase.model import NO_SOLVE, Field, SolverStatus
 
 from .compaction import cell_packing, compact_loosest_first
 from .continuity import compacted_fraction, particle_divergence
@@ -114,6 +114,7 @@ class SolidsModel:
         self.feed = feed  # a solids.feed.Feed (or None): the only source of new particles
         self.carry_velocity = velocity_memory  # start a step from the last solved velocity (velocity_memory.py)
         self.carried_velocity = None  # (u, v, had_mass_u, had_mass_v, dt) of the last solve, when carried
+        self._status = NO_SOLVE  # how the last advance()'s momentum solves ended
         self.grid = scene.grid()
         self.material = scene.solids
         self.gravity = np.array(scene.gravity)
@@ -225,7 +226,7 @@ class SolidsModel:
     def advance(self, dt: float) -> None:
         """Advance by dt (s), in substeps if the compaction limit asks for them."""
         remaining = dt
-        self._status = SolverStatus(0, 0.0, True)
+        self._status = NO_SOLVE
         while remaining > 1e-14 * max(dt, 1e-300):
             h = min(remaining, self._compaction_dt())
             if h < STALL_FRACTION * dt:
@@ -233,14 +234,12 @@ class SolidsModel:
             self._step_with_retry(h)
             remaining -= h
             if self.last:  # fold this substep's solve into the step's status
-                st = self._status
-                self._status = SolverStatus(max(st.iterations, self.last["iterations"]),
-                                            max(st.residual, self.last["residual"]),
-                                            st.converged and self.last["converged"])
+                last = self.last
+                self._status = self._status.then(last["iterations"], last["residual"], last["converged"])
 
     def solver_status(self) -> SolverStatus:
         """How the momentum solves of the last advance() ended (twophase.model.SolverStatus)."""
-        return getattr(self, "_status", SolverStatus(0, 0.0, True))
+        return self._status
 
     def _step_with_retry(self, dt):
         nu_max = self.material.nu_max

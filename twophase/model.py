@@ -32,6 +32,14 @@ class SolverStatus:
     residual: float
     converged: bool
 
+    def then(self, iterations: int, residual: float, converged: bool) -> "SolverStatus":
+        """This status with one more solve folded in (the most iterations, the largest residual)."""
+        return SolverStatus(max(self.iterations, int(iterations)), max(self.residual, float(residual)),
+                            self.converged and bool(converged))
+
+
+NO_SOLVE = SolverStatus(0, 0.0, True)  # the status of an advance that has not solved yet
+
 
 @runtime_checkable
 class Model(Protocol):
