@@ -20,8 +20,9 @@ identical bit for bit: the dt sequence depends only on the model state and the t
 A model whose step runs an iterative solve reports how it ended (``model.solver_status()``, a
 twophase.model.SolverStatus). The loop records, at every output, ``solver_iterations`` (the most
 iterations of a step since the last output), ``solver_residual`` (the largest final relative
-residual since then) and ``unconverged_steps`` (steps so far whose solve stopped short of its
-tolerance). A run that finishes with unconverged steps says so in the file's ``message``.
+residual since then), ``solver_iterations_total`` (iterations of every step so far, so that the
+mean per step is this over ``step``) and ``unconverged_steps`` (steps so far whose solve stopped
+short of its tolerance). A run that finishes with unconverged steps says so in the file's ``message``.
 """
 from __future__ import annotations
 
@@ -40,7 +41,7 @@ from .results import Result
 from .scene import Scene
 
 LOOP_SERIES = ("time", "step", "dt")
-SOLVER_SERIES = ("solver_iterations", "solver_residual", "unconverged_steps")
+SOLVER_SERIES = ("solver_iterations", "solver_iterations_total", "solver_residual", "unconverged_steps")
 
 
 def _version() -> str:
@@ -100,6 +101,7 @@ class Simulation:
         self._good_saved = False
         self.unconverged_steps = 0  # steps whose solve stopped short of its tolerance, so far
         self._iterations = 0  # the most iterations of a step since the last output
+        self.total_iterations = 0  # iterations of every step so far
         self._residual = 0.0  # the largest final residual since the last output
 
     # --- continuing a run ------------------------------------------------------------------
@@ -122,6 +124,8 @@ class Simulation:
         sim.step = cp.step
         if "unconverged_steps" in out.file["series"] and cp.n_outputs > 0:
             sim.unconverged_steps = int(out.file["series"]["unconverged_steps"][cp.n_outputs - 1])
+        if "solver_iterations_total" in out.file["series"] and cp.n_outputs > 0:
+            sim.total_iterations = int(out.file["series"]["solver_iterations_total"][cp.n_outputs - 1])
         sim._resumed = True
         sim._good = (cp.time, cp.step, cp.n_outputs, cp.state, cp.rng_state)
         sim._good_saved = True
@@ -216,6 +220,7 @@ class Simulation:
             return
         st = report()
         self._iterations = max(self._iterations, int(st.iterations))
+        self.total_iterations += int(st.iterations)
         self._residual = max(self._residual, float(st.residual))
         if not st.converged:
             self.unconverged_steps += 1
@@ -273,8 +278,9 @@ class Simulation:
                 raise ValueError(f"extra series repeat model diagnostics: {sorted(clash)}")
             extra.update(more)
         if hasattr(model, "solver_status"):
-            extra.update({"solver_iterations": float(self._iterations), "solver_residual": self._residual,
-                          "unconverged_steps": float(self.unconverged_steps)})
+            extra.update({"solver_iterations": float(self._iterations),
+                          "solver_iterations_total": float(self.total_iterations),
+                          "solver_residual": self._residual, "unconverged_steps": float(self.unconverged_steps)})
         clash = set(extra) & set(LOOP_SERIES)
         if clash:
             raise ValueError(f"series names {sorted(clash)} are reserved for the loop")
