@@ -117,6 +117,13 @@ def point_updates(lam, eps, r, p_c, kappa, points, sin_phi, n_dil, n_com, model,
                 jac[j, a_, c] = math.sqrt(g[a_]) * S[a_, c] * math.sqrt(g[c])
 
 
+def spd_solve(A, b):
+    """x = A^-1 b for a sparse symmetric positive definite A: SuperLU in its symmetric mode (a
+    minimum-degree ordering of A + A^T, pivots taken on the diagonal, which an SPD matrix allows)."""
+    lu = spla.splu(A.tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options=dict(SymmetricMode=True))
+    return lu.solve(b)
+
+
 def _block_matrix(jac, weight, n_act):
     """The (3 n_act)^2 sparse matrix of the per-point 3 x 3 blocks weight_j jac_j in the row order
     of the strain-rate operator (all xx rows, then yy, then xy)."""
@@ -201,17 +208,17 @@ def newton_solve(solver, prob: NewtonProblem, u0, r, velocity_scale, max_outer=5
             H = sp.diags(hdiag)
             if n_act:
                 H = H + r * (prob.BaT @ _block_matrix(jac, prob.point_weight, n_act) @ prob.Ba)
-            d = spla.spsolve(H.tocsc(), -grad, permc_spec="MMD_AT_PLUS_A")
+            d = spd_solve(H, -grad)
             newton_steps += 1
             slope = float(grad @ d)
             t = 1.0
             for _h in range(MAX_HALVINGS):
-                phi_t, grad_t, hdiag_t = evaluate(u + t * d, True)
+                phi_t = evaluate(u + t * d, False)[0]
                 if phi_t <= phi + ARMIJO * t * slope:
                     break
                 t *= 0.5
             u = u + t * d
-            phi, grad, hdiag = phi_t, grad_t, hdiag_t
+            phi, grad, hdiag = evaluate(u, True)
             step = t * float(np.abs(d).max()) if len(d) else 0.0
             scale = velocity_scale + (float(np.abs(u).max()) if len(u) else 0.0)
             history.append((outer, step / scale, t))
