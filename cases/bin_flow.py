@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cases.settings import STRESS_MODEL_SETTINGS, Setting, spacing_setting, spacing_tolerance
+from cases.settings import SOLVER_SETTINGS, STRESS_MODEL_SETTINGS, Setting, spacing_setting, spacing_tolerance
 from solids.model import SolidsModel
 from twophase.errors import InputError
 from twophase.scene import Block, Boundaries, Domain, GranularMaterial, Scene, TimeControl, Wall
@@ -69,7 +69,8 @@ SETTINGS = (
     Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
     Setting("outputs", 35, "", "number of outputs over the run", lo=1, hi=10000),
     Setting("penalty", 10.0, "", "ALG2 penalty r in units of rho_s nu_max dx^2/dt", lo=0.0, lo_open=True),
-    Setting("tol", 1e-5, "", "ALG2 relative tolerance", lo=0.0, hi=0.1, lo_open=True),
+    *SOLVER_SETTINGS,
+    Setting("tol", 1e-5, "", "relative tolerance of the momentum solve", lo=0.0, hi=0.1, lo_open=True),
 )
 
 
@@ -96,7 +97,7 @@ def build(settings: dict):
                   particles_per_cell=s["particles_per_cell"],
                   time=TimeControl(end_time=end, dt=s["dt"], cfl=s["cfl"], output_interval=end / s["outputs"],
                                    checkpoint_interval=end / s["outputs"]))  # long runs can be continued
-    model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"],
+    model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], method=s["solver"],
                         spacing_tolerance=spacing_tolerance(s))
     model.case_corner = 0.125 * (width - D)
     return scene, model

@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cases.settings import STRESS_MODEL_SETTINGS, Setting, spacing_setting, spacing_tolerance
+from cases.settings import SOLVER_SETTINGS, STRESS_MODEL_SETTINGS, Setting, spacing_setting, spacing_tolerance
 from solids.model import SolidsModel
 from twophase.scene import Block, Boundaries, Domain, GranularMaterial, Scene, TimeControl, Wall
 
@@ -75,11 +75,8 @@ SETTINGS = (
     Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
     Setting("outputs", 20, "", "number of outputs over the run", lo=1, hi=10000),
     Setting("penalty", 10.0, "", "ALG2 penalty r in units of rho_s nu_max dx^2/dt", lo=0.0, lo_open=True),
-    Setting("solver", "alg2", "", "momentum solver: alg2 (augmented Lagrangian) or newton (multipliers with a "
-            "semismooth Newton inner solve)", choices=("alg2", "newton")),
-    Setting("tol", 1e-5, "", "relative tolerance of the momentum solve", lo=0.0, hi=0.1, lo_open=True),
-    Setting("max_iterations", 10000, "", "iteration cap per step (ALG2 iterations or Newton steps; a step at the "
-            "cap is recorded unconverged)", lo=1, hi=10 ** 7),
+    *SOLVER_SETTINGS,
+    Setting("tol", 1e-4, "", "relative tolerance of the momentum solve", lo=0.0, hi=0.1, lo_open=True),
 )
 
 
@@ -111,7 +108,7 @@ def build(settings: dict):
                   blocks=blocks,
                   particles_per_cell=s["particles_per_cell"],
                   time=TimeControl(end_time=end_time, dt=s["dt"], cfl=s["cfl"], output_interval=end_time / s["outputs"]))
-    model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], max_iterations=s["max_iterations"],
+    model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"],
                         spacing_tolerance=spacing_tolerance(s), velocity_memory=True,
                         method=s["solver"])
     model.case_depth = H

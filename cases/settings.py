@@ -80,6 +80,12 @@ STRESS_MODEL_SETTINGS = (
     Setting("c_prime", 0.5, "", "stiffness c' in C = c' rho_s g L, L = 1 m", lo=0.0, lo_open=True),
 )
 
+#: The momentum solver's settings, the same in every solids case that offers a choice of solver.
+SOLVER_SETTINGS = (
+    Setting("solver", "alg2", "", "momentum solver: alg2 (augmented Lagrangian) or newton (multipliers with a "
+            "semismooth Newton inner solve)", choices=("alg2", "newton")),
+)
+
 #: Overlap (bulk-volume fill above 1) the particle spacing correction leaves alone, every solids case.
 SPACING_TOLERANCE = 0.02
 

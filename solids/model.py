@@ -89,7 +89,7 @@ class SolidsModel:
     method: the momentum solver, "alg2" or "newton" (solids/momentum_solve.py, solids/augmented_newton.py).
     """
 
-    def __init__(self, scene, penalty=10.0, tol=1e-5, max_iterations=400, particles: Particles | None = None,
+    def __init__(self, scene, penalty=10.0, tol=1e-4, max_iterations=10000, particles: Particles | None = None,
                  feed=None, cap_at_cell_packing=False, spacing_tolerance=None, anderson=0, hold_at_no_slip=False,
                  dilate_to_critical_state=False, deposit_packing=None, loaded_edge=False,
                  full_cell_fill=FULL_CELL_FILL, rest_on_no_slip=False, loaded_transfer=False, velocity_memory=False,
