@@ -9,12 +9,15 @@ fill_height = 1.0 m (twice the width, so that the rate is not yet affected by th
 over the 3.5 s: Beverloo's rate holds while the fill is deeper than about the bin width), and the
 walls and the floor are Coulomb-rough with delta = wall_friction (default phi).
 
-Arching. The n = 5 yield set admits in-plane uniaxial compression up to q = 0.23 p_c at phi = 20 deg
-(an unconfined strength, ~4 kPa at nu0 = 0.53, c' = 0.5; none for n <= sqrt(3)/(2 sin phi) = 2.53), and
-in a rigid zone nu, hence p_c, does not change: the exact rigid-plastic step can find a static arch
-over the slot. Measured: with fill 0.5 m at dx = 0.025 m (4 cells across D) the n = 5 bin stayed at
-rest (2e-4 m/s at 0.6 s); with the default fill 1.0 m at dx = 0.02 m it discharges. A slot of 2 cells
-arches with any n (measured, n = 2.53, D = 0.04 m at dx = 0.02 m): resolve D by 4-5 cells at least.
+Arching, and why the default model is the critical state. The n = 5 yield set admits in-plane
+uniaxial compression up to q = 0.23 p_c at phi = 20 deg (an unconfined strength, ~4 kPa at nu0 = 0.53,
+c' = 0.5; none for n <= sqrt(3)/(2 sin phi) = 2.53), and in a rigid zone nu, hence p_c, does not
+change: the exact rigid-plastic step can hold a static arch over the slot. It does: with n = 5 and
+the step solved to 1e-6 the default bin stands still (3e-11 m/s) for as long as it was run (2 s),
+and every discharge of an n = 5 bin measured before was started by the solve's residual error
+(docs/bin-flow.md). The critical-state model has no unconfined strength; its discharge is the same
+at tolerance 1e-4 and 1e-6 (0.7 % at 0.5 s), so it is the default. A slot of 2 cells arches with
+any n (measured, n = 2.53, D = 0.04 m at dx = 0.02 m): resolve D by 4-5 cells at least.
 
 The openings are solids/outflow.py: particles that cross the floor inside the aperture leave and
 their mass is counted as discharged, so sum(m_p) + discharged = initial mass to round-off.
@@ -39,7 +42,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cases.settings import SOLVER_SETTINGS, STRESS_MODEL_SETTINGS, Setting, spacing_setting, spacing_tolerance
+from cases.settings import SOLVER_SETTINGS, STRESS_MODEL_SETTINGS, Setting, with_defaults, spacing_setting, spacing_tolerance
 from solids.model import SolidsModel
 from twophase.errors import InputError
 from twophase.scene import Block, Boundaries, Domain, GranularMaterial, Scene, TimeControl, Wall
@@ -50,7 +53,7 @@ G = 9.81
 L_REF = 1.0  # m, the length scale of C = c' rho_s g L (report)
 
 SETTINGS = (
-    *STRESS_MODEL_SETTINGS,
+    *with_defaults(STRESS_MODEL_SETTINGS, model="critical-state"),
     Setting("phi", 20.0, "deg", "angle of internal friction (report: 20)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("wall_friction", 20.0, "deg", "Coulomb friction angle delta of the walls and floor (0: smooth)", lo=0.0, hi=90.0, hi_open=True),
     Setting("bin_width", 0.5, "m", "bin width W (report: 0.5)", lo=0.05, hi=10.0),
@@ -70,7 +73,7 @@ SETTINGS = (
     Setting("outputs", 35, "", "number of outputs over the run", lo=1, hi=10000),
     Setting("penalty", 10.0, "", "ALG2 penalty r in units of rho_s nu_max dx^2/dt", lo=0.0, lo_open=True),
     *SOLVER_SETTINGS,
-    Setting("tol", 1e-5, "", "relative tolerance of the momentum solve", lo=0.0, hi=0.1, lo_open=True),
+    Setting("tol", 1e-4, "", "relative tolerance of the momentum solve", lo=0.0, hi=0.1, lo_open=True),
 )
 
 

@@ -5,7 +5,7 @@ in every case (``phi``, ``dx``, ``dt``, ``model``, ``n``, ``c_prime``, ``wall_fr
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from twophase.errors import InputError, check_range
 from twophase.scene import N_RULES, STRESS_MODELS
@@ -79,6 +79,14 @@ STRESS_MODEL_SETTINGS = (
             "dilating and 1.03 compacting (mc-compaction)", choices=N_RULES),
     Setting("c_prime", 0.5, "", "stiffness c' in C = c' rho_s g L, L = 1 m", lo=0.0, lo_open=True),
 )
+
+def with_defaults(settings: tuple, **defaults) -> tuple:
+    """The settings with some defaults replaced (a case whose physics differs from the shared default)."""
+    unknown = set(defaults) - {s.name for s in settings}
+    if unknown:
+        raise KeyError(f"no such settings: {sorted(unknown)}")
+    return tuple(replace(s, default=defaults[s.name]) if s.name in defaults else s for s in settings)
+
 
 #: The momentum solver's settings, the same in every solids case that offers a choice of solver.
 SOLVER_SETTINGS = (

@@ -23,7 +23,7 @@ from twophase.errors import InputError
 from twophase.scene import Boundaries, Domain, Wall
 
 N_NT = math.sqrt(3) / (2 * math.sin(math.radians(20.0)))  # never-tensile n at phi = 20 deg
-SMALL = {"dx": 0.025, "bin_width": 0.3, "aperture": 0.1, "fill_height": 0.3, "n": N_NT}
+SMALL = {"dx": 0.025, "bin_width": 0.3, "aperture": 0.1, "fill_height": 0.3, "model": "srivastava-sundaresan", "n": N_NT}
 
 
 @pytest.fixture(scope="module", autouse=True)

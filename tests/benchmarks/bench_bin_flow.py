@@ -1,6 +1,6 @@
 """Benchmark: the bin-flow case (0.5 m bin, 0.1 m slot, fill 1 m) at dx = 0.01 m.
 
-    python tests/benchmarks/bench_bin_flow.py [--dx 0.01] [--end-time 3.5] [--n 5] [--model srivastava-sundaresan]
+    python tests/benchmarks/bench_bin_flow.py [--dx 0.01] [--end-time 3.5] [--n 5] [--model critical-state]
     python tests/benchmarks/bench_bin_flow.py --restart runs/bench-bin/bin-flow.h5   # continue an interrupted run
 
 Prints wall time, steps, particles, particle-steps per second, ALG2 iterations and the discharge at
@@ -30,7 +30,7 @@ def main():
     ap.add_argument("--dx", default="0.01")
     ap.add_argument("--end-time", default="3.5")
     ap.add_argument("--n", default="5")
-    ap.add_argument("--model", default="srivastava-sundaresan")
+    ap.add_argument("--model", default="critical-state")
     ap.add_argument("--outputs", default="10")
     ap.add_argument("--out", default="runs/bench-bin")
     ap.add_argument("--restart", default=None, help="continue this run file from its last checkpoint")

@@ -45,7 +45,7 @@ def main():
     ap.add_argument("--reuse", action="store_true", help="read a finished run with the same settings instead of rerunning")
     a = ap.parse_args()
     out = Path(a.out)
-    runs = {f"SS n={n}": {"n": n} for n in (a.n or ["5"])}
+    runs = {f"SS n={n}": {"model": "srivastava-sundaresan", "n": n} for n in (a.n or ["5"])}
     runs["critical-state"] = {"model": "critical-state"}
     results = {}
     print(f"{'run':18s} {'W end':>8s} {'W mean':>8s} {'v_ap end':>9s} {'v_ap mean':>9s} {'corner max':>10s} "
