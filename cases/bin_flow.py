@@ -42,7 +42,8 @@ from pathlib import Path
 
 import numpy as np
 
-from cases.settings import SOLVER_SETTINGS, STRESS_MODEL_SETTINGS, Setting, with_defaults, spacing_setting, spacing_tolerance
+from cases.settings import (SOLVER_SETTINGS, STRESS_MODEL_SETTINGS, Setting, spacing_setting, spacing_tolerance,
+                            with_defaults)
 from solids.model import SolidsModel
 from twophase.errors import InputError
 from twophase.scene import Block, Boundaries, Domain, GranularMaterial, Scene, TimeControl, Wall
@@ -71,9 +72,7 @@ SETTINGS = (
                     "measured"),
     Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
     Setting("outputs", 35, "", "number of outputs over the run", lo=1, hi=10000),
-    Setting("penalty", 10.0, "", "ALG2 penalty r in units of rho_s nu_max dx^2/dt", lo=0.0, lo_open=True),
     *SOLVER_SETTINGS,
-    Setting("tol", 1e-4, "", "relative tolerance of the momentum solve", lo=0.0, hi=0.1, lo_open=True),
 )
 
 

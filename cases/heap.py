@@ -106,7 +106,7 @@ from pathlib import Path
 import numpy as np
 
 from cases.heap_surface import deposit_fill, slope_angle, surface_profile
-from cases.settings import STRESS_MODEL_SETTINGS, Setting, spacing_setting, spacing_tolerance
+from cases.settings import SOLVER_SETTINGS, STRESS_MODEL_SETTINGS, Setting, spacing_setting, spacing_tolerance
 from solids.feed import Feed
 from solids.model import SolidsModel
 from solids.particles import seed_block
@@ -169,8 +169,7 @@ SETTINGS = (
             "without it the pour stalls where the stream lands)"),
     Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
     Setting("outputs", 30, "", "number of outputs over the run", lo=1, hi=10000),
-    Setting("penalty", 10.0, "", "ALG2 penalty r in units of rho_s nu_max dx^2/dt", lo=0.0, lo_open=True),
-    Setting("tol", 1e-4, "", "ALG2 relative tolerance", lo=0.0, hi=0.1, lo_open=True),
+    *SOLVER_SETTINGS,
 )
 
 
@@ -218,7 +217,8 @@ def build(settings: dict):
         feed = Feed(s["feed_rate"], 0.5 * length, s["feed_width"], s["feed_height"], s["feed_speed"], s["feed_time"],
                     s["density"], dx / s["particles_per_cell"], G, s["nu_max"], rise_clearance=s["feed_clearance"],
                     max_height=height - dx)
-    model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], feed=feed, cap_at_cell_packing=s["cap_at_cell_packing"],
+    model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], method=s["solver"], feed=feed,
+                        cap_at_cell_packing=s["cap_at_cell_packing"],
                         spacing_tolerance=spacing_tolerance(s), hold_at_no_slip=s["hold_at_floor"],
                         dilate_to_critical_state=s["dilate_to_critical_state"],
                         deposit_packing=s["deposit_packing"] or None, loaded_edge=s["loaded_edge"],

@@ -74,9 +74,7 @@ SETTINGS = (
                     "at dx 0.02, dt 1e-4, measured"),
     Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
     Setting("outputs", 20, "", "number of outputs over the run", lo=1, hi=10000),
-    Setting("penalty", 10.0, "", "ALG2 penalty r in units of rho_s nu_max dx^2/dt", lo=0.0, lo_open=True),
     *SOLVER_SETTINGS,
-    Setting("tol", 1e-4, "", "relative tolerance of the momentum solve", lo=0.0, hi=0.1, lo_open=True),
 )
 
 

@@ -80,6 +80,7 @@ STRESS_MODEL_SETTINGS = (
     Setting("c_prime", 0.5, "", "stiffness c' in C = c' rho_s g L, L = 1 m", lo=0.0, lo_open=True),
 )
 
+
 def with_defaults(settings: tuple, **defaults) -> tuple:
     """The settings with some defaults replaced (a case whose physics differs from the shared default)."""
     unknown = set(defaults) - {s.name for s in settings}
@@ -88,10 +89,13 @@ def with_defaults(settings: tuple, **defaults) -> tuple:
     return tuple(replace(s, default=defaults[s.name]) if s.name in defaults else s for s in settings)
 
 
-#: The momentum solver's settings, the same in every solids case that offers a choice of solver.
+#: The momentum solver's settings, the same in every solids case (docs/solver-consistency.md: what
+#: the tolerance does to each case's result).
 SOLVER_SETTINGS = (
     Setting("solver", "alg2", "", "momentum solver: alg2 (augmented Lagrangian) or newton (multipliers with a "
             "semismooth Newton inner solve)", choices=("alg2", "newton")),
+    Setting("tol", 1e-4, "", "relative tolerance of the momentum solve", lo=0.0, hi=0.1, lo_open=True),
+    Setting("penalty", 10.0, "", "ALG2 penalty r in units of rho_s nu_max dx^2/dt", lo=0.0, lo_open=True),
 )
 
 #: Overlap (bulk-volume fill above 1) the particle spacing correction leaves alone, every solids case.
