@@ -19,6 +19,10 @@ and every discharge of an n = 5 bin measured before was started by the solve's r
 at tolerance 1e-4 and 1e-6 (0.7 % at 0.5 s), so it is the default. A slot of 2 cells arches with
 any n (measured, n = 2.53, D = 0.04 m at dx = 0.02 m): resolve D by 4-5 cells at least.
 
+Each step starts from the last solved velocity carried with the material (solids/velocity_memory.py):
+without it the particle round trip drags the flow once a step, and the discharge at 0.5 s fell by
+11 % from the CFL step to a quarter of it (docs/bin-flow.md).
+
 The openings are solids/outflow.py: particles that cross the floor inside the aperture leave and
 their mass is counted as discharged, so sum(m_p) + discharged = initial mass to round-off.
 
@@ -100,7 +104,7 @@ def build(settings: dict):
                   time=TimeControl(end_time=end, dt=s["dt"], cfl=s["cfl"], output_interval=end / s["outputs"],
                                    checkpoint_interval=end / s["outputs"]))  # long runs can be continued
     model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], method=s["solver"],
-                        spacing_tolerance=spacing_tolerance(s))
+                        spacing_tolerance=spacing_tolerance(s), velocity_memory=True)
     model.case_corner = 0.125 * (width - D)
     return scene, model
 
