@@ -194,7 +194,7 @@ class PlasticMomentumSolver:
     loaded_edge: which points carry stress at the material's edge (solids/strain_rate_operator.py)
     """
 
-    def __init__(self, op, constants, tol=1e-5, max_iterations=400, relaxation=1.6, anderson=0, loaded_edge=False,
+    def __init__(self, op, constants, tol=1e-4, max_iterations=10000, relaxation=1.6, anderson=0, loaded_edge=False,
                  method="alg2"):
         self.op = op
         self.method = method  # "alg2" or "newton" (solids/augmented_newton.py)
