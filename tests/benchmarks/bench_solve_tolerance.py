@@ -55,6 +55,7 @@ def capture(dx, step, out):
 
 
 def solve_again(kept, method, tol, penalty_factor=1.0, relaxation=None):
+    """The kept solve again from its warm start: (u, SolveStats, wall time in s, wall force in N/m)."""
     solver, args, kwargs, state = kept
     s = ms.PlasticMomentumSolver(solver.op, (solver.sin_phi, solver.n_dil, solver.n_com, solver.model,
                                              solver.cutoff), tol=tol, max_iterations=10 ** 6, method=method,
