@@ -46,7 +46,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cases.settings import (SOLVER_SETTINGS, STRESS_MODEL_SETTINGS, Setting, spacing_setting, spacing_tolerance,
+from cases.settings import (SOLVER_SETTINGS, STRESS_MODEL_SETTINGS, SPACING_TOLERANCE, Setting,
                             with_defaults)
 from solids.model import SolidsModel
 from twophase.errors import InputError
@@ -72,8 +72,6 @@ SETTINGS = (
     Setting("density", 3000.0, "kg/m^3", "density rho_s of the solid material", lo=0.0, lo_open=True),
     Setting("nu_min", 0.4, "", "solids fraction below which the material carries no stress", lo=0.0, hi=1.0, hi_open=True),
     Setting("nu_max", 0.64, "", "maximum packing", lo=0.0, hi=1.0, lo_open=True, hi_open=True),
-    spacing_setting("without it cells reached mass fractions 0.82 (n = 5) and 1.70 (critical state) > nu_max, "
-                    "measured"),
     Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
     Setting("outputs", 35, "", "number of outputs over the run", lo=1, hi=10000),
     *SOLVER_SETTINGS,
@@ -104,7 +102,7 @@ def build(settings: dict):
                   time=TimeControl(end_time=end, dt=s["dt"], cfl=s["cfl"], output_interval=end / s["outputs"],
                                    checkpoint_interval=end / s["outputs"]))  # long runs can be continued
     model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], method=s["solver"],
-                        spacing_tolerance=spacing_tolerance(s), velocity_memory=True)
+                        spacing_tolerance=SPACING_TOLERANCE, velocity_memory=True)
     model.case_corner = 0.125 * (width - D)
     return scene, model
 

@@ -106,7 +106,7 @@ from pathlib import Path
 import numpy as np
 
 from cases.heap_surface import deposit_fill, slope_angle, surface_profile
-from cases.settings import SOLVER_SETTINGS, STRESS_MODEL_SETTINGS, Setting, spacing_setting, spacing_tolerance
+from cases.settings import SOLVER_SETTINGS, STRESS_MODEL_SETTINGS, SPACING_TOLERANCE, Setting
 from solids.feed import Feed
 from solids.model import SolidsModel
 from solids.particles import seed_block
@@ -164,7 +164,6 @@ SETTINGS = (
     Setting("density", 3000.0, "kg/m^3", "density rho_s of the solid material", lo=0.0, lo_open=True),
     Setting("nu_min", 0.4, "", "solids fraction below which the material carries no stress", lo=0.0, hi=1.0, hi_open=True),
     Setting("nu_max", 0.64, "", "maximum packing", lo=0.0, hi=1.0, lo_open=True, hi_open=True),
-    spacing_setting("without it the pour packs cells to mass fractions 1.35-1.55, above nu_max, measured"),
     Setting("cap_at_cell_packing", True, "", "no particle packs past its cell's nu (solids/compaction.py; "
             "without it the pour stalls where the stream lands)"),
     Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
@@ -219,7 +218,7 @@ def build(settings: dict):
                     max_height=height - dx)
     model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], method=s["solver"], feed=feed,
                         cap_at_cell_packing=s["cap_at_cell_packing"],
-                        spacing_tolerance=spacing_tolerance(s), hold_at_no_slip=s["hold_at_floor"],
+                        spacing_tolerance=SPACING_TOLERANCE, hold_at_no_slip=s["hold_at_floor"],
                         dilate_to_critical_state=s["dilate_to_critical_state"],
                         deposit_packing=s["deposit_packing"] or None, loaded_edge=s["loaded_edge"],
                         full_cell_fill=s["full_cell_fill"], particles=particles,

@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cases.settings import SOLVER_SETTINGS, STRESS_MODEL_SETTINGS, Setting, spacing_setting, spacing_tolerance
+from cases.settings import SOLVER_SETTINGS, STRESS_MODEL_SETTINGS, SPACING_TOLERANCE, Setting
 from solids.model import SolidsModel
 from twophase.scene import Block, Boundaries, Domain, GranularMaterial, Scene, TimeControl, Wall
 
@@ -70,8 +70,6 @@ SETTINGS = (
     Setting("initial_profile", "uniform", "", "initial nu: uniform nu0 (the report) or geostatic (p_c(nu) = the "
             "at-rest pressure, K0 = 1 - sin phi: a looser bed, at rest from the start)",
             choices=("uniform", "geostatic")),
-    spacing_setting("without it particles crowd into the cell at the foot of the wall: mass fraction 0.651 > nu_max "
-                    "at dx 0.02, dt 1e-4, measured"),
     Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
     Setting("outputs", 20, "", "number of outputs over the run", lo=1, hi=10000),
     *SOLVER_SETTINGS,
@@ -107,7 +105,7 @@ def build(settings: dict):
                   particles_per_cell=s["particles_per_cell"],
                   time=TimeControl(end_time=end_time, dt=s["dt"], cfl=s["cfl"], output_interval=end_time / s["outputs"]))
     model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"],
-                        spacing_tolerance=spacing_tolerance(s), velocity_memory=True,
+                        spacing_tolerance=SPACING_TOLERANCE, velocity_memory=True,
                         method=s["solver"])
     model.case_depth = H
     model.case_speed = V

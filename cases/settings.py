@@ -98,16 +98,7 @@ SOLVER_SETTINGS = (
     Setting("penalty", 10.0, "", "ALG2 penalty r in units of rho_s nu_max dx^2/dt", lo=0.0, lo_open=True),
 )
 
-#: Overlap (bulk-volume fill above 1) the particle spacing correction leaves alone, every solids case.
+#: Overlap (bulk-volume fill above 1) the particle spacing correction (solids/spacing.py) leaves alone.
+#: The correction is part of the method in every solids case: without it particles crowd past nu_max
+#: (docs/solids.md).
 SPACING_TOLERANCE = 0.02
-
-
-def spacing_setting(measured: str) -> Setting:
-    """The ``spacing`` switch of a solids case; ``measured`` says what the case does without it."""
-    return Setting("spacing", True, "", "move particles apart where their bulk volumes overlap "
-                   f"(solids/spacing.py; {measured})")
-
-
-def spacing_tolerance(settings: dict):
-    """SolidsModel's spacing_tolerance for resolved case settings: None when ``spacing`` is off."""
-    return SPACING_TOLERANCE if settings["spacing"] else None
