@@ -190,6 +190,11 @@ def envelope_branch(result, within=0.6) -> dict:
             "median_p_over_pc": float(np.median(ratio)) if ratio.size else 0.0}
 
 
+def band_mean_kp(s_over_h, kp, lo) -> float:
+    """Mean Kp over the outputs with S/H >= lo (arrays of S/H and Kp)."""
+    return float(np.mean(kp[s_over_h >= lo - 1e-9]))
+
+
 def steady_kp(result, start=0.5) -> float:
     """Mean Kp over the last part of the run (S/H from start * end to the end)."""
     s, kp = result.series["S_over_H"], result.series["Kp"]

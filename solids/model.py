@@ -142,6 +142,8 @@ class SolidsModel:
         self.solver = PlasticMomentumSolver(self.op, model_constants(self.material), tol=tol,
                                             max_iterations=max_iterations, anderson=anderson,
                                             loaded_edge=loaded_edge, method=method)
+        # e0 of a unit tangential velocity of each wall alone, for the wall shear (fixed by the grid)
+        self.unit_wall_terms = {s: self.op.wall_term(*(1.0 if t == s else 0.0 for t in SIDES)) for s in SIDES}
         self.offsets = {s: 0.0 for s in SIDES}
         self.last = {}
         self.wall_force = {s: (0.0, 0.0) for s in SIDES}
@@ -420,7 +422,7 @@ class SolidsModel:
         own_u, own_v = face_walls(g, self.scene.boundaries, self.offsets)
         self.wall_force = {}
         for k, s in enumerate(SIDES):
-            shear = self.solver.wall_shear(self.op.wall_term(*(1.0 if t == s else 0.0 for t in SIDES)))
+            shear = self.solver.wall_shear(self.unit_wall_terms[s])
             fx, fy = float(Ru[own_u == k].sum()), float(Rv[own_v == k].sum())
             self.wall_force[s] = (fx, fy + shear) if s in ("left", "right") else (fx + shear, fy)
 

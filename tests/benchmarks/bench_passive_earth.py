@@ -23,12 +23,6 @@ from cases import passive_earth_pressure as pep
 from cases.runner import run_case
 
 
-def kp_band(res, lo):
-    """Mean Kp over the outputs with S/H >= lo."""
-    s, kp = res.series["S_over_H"], res.series["Kp"]
-    return float(kp[s >= lo - 1e-9].mean())
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--dx", default="0.02")
@@ -52,7 +46,8 @@ def main():
         mean_it = res.series["solver_iterations_total"][-1] / max(steps, 1)
         print(f"{solver:7s} {tol:>6s} {wall:7.1f} {steps:6d} {n_p:9d} {n_p * steps / wall:10.3g} {wall / max(steps, 1):7.3f} "
               f"{mean_it:8.0f} {np.max(res.series['solver_iterations']):7.0f} {int(res.series['unconverged_steps'][-1]):6d} "
-              f"{kp_band(res, 0.02):8.4f} {pep.steady_kp(res):8.4f}", flush=True)
+              f"{pep.band_mean_kp(res.series['S_over_H'], res.series['Kp'], 0.02):8.4f} "
+              f"{pep.steady_kp(res):8.4f}", flush=True)
     print(f"(Rankine {pep.rankine_kp(31.0):.3f})")
 
 

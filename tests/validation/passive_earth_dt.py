@@ -33,11 +33,6 @@ def kp_curve(res):
     return s[1:], kp[1:]
 
 
-def band_mean(s, kp, lo):
-    m = s >= lo - 1e-9
-    return float(kp[m].mean())
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--dx", default="0.04")
@@ -66,8 +61,8 @@ def main():
             it = res.series["solver_iterations"][1:]
             n_steps = int(res.attrs.get("steps", 0))
             print(f"{name:15s} {dt if dt else CFL_DT:9.3g} {n_steps:6d} {wall:7.1f} {it.mean():8.0f} {it.max():7.0f} "
-                  f"{int(res.series['unconverged_steps'][-1]):6d} {band_mean(s, kp, 0.05):10.4f} "
-                  f"{band_mean(s, kp, 0.02):10.4f}", flush=True)
+                  f"{int(res.series['unconverged_steps'][-1]):6d} {pep.band_mean_kp(s, kp, 0.05):10.4f} "
+                  f"{pep.band_mean_kp(s, kp, 0.02):10.4f}", flush=True)
         ordered = sorted(steps, key=lambda d: -(d if d else CFL_DT))
         s_ref, kp_ref = curves[(name, ordered[-1])]
         for dt in ordered[:-1]:
@@ -78,9 +73,9 @@ def main():
                   f"S/H 0.02-0.1 = {100 * dev:.2f} %")
         if len(ordered) >= 2:
             (h1, h2) = [(d if d else CFL_DT) for d in ordered[-2:]]
-            k1, k2 = (band_mean(*curves[(name, d)], 0.02) for d in ordered[-2:])
+            k1, k2 = (pep.band_mean_kp(*curves[(name, d)], 0.02) for d in ordered[-2:])
             limit = k2 + (k2 - k1) * h2 / (h1 - h2)
-            k_cfl = band_mean(*curves[(name, ordered[0])], 0.02)
+            k_cfl = pep.band_mean_kp(*curves[(name, ordered[0])], 0.02)
             print(f"{name:15s} dt -> 0 limit of mean Kp over S/H 0.02-0.1 (first order from the two smallest "
                   f"steps): {limit:.4f}; the CFL step is {100 * (k_cfl / limit - 1):+.2f} % from it")
     draw(curves, args.models.split(","), steps, out / f"kp_dt_dx{args.dx}{tag}.png")
