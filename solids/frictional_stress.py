@@ -28,16 +28,14 @@ Variants, chosen by small integer codes so that the kernels stay compiled once:
   sqrt2 S/Delta, the largest principal stress is -p + A s; where it is positive A is reduced to
   p/s, which makes it exactly zero (no tensile principal stress, in plane or out of plane).
 
-The scalar kernels trust their arguments; :func:`material_constants` validates a
-:class:`twophase.scene.GranularMaterial` once and turns it into the kernel arguments.
+The scalar kernels trust their arguments; :func:`solids.stress_constants.stress_constants`
+validates a :class:`twophase.scene.GranularMaterial` once and turns it into the kernel arguments.
 """
 from __future__ import annotations
 
 import math
 
 from numba import njit
-
-from twophase.errors import InputError
 
 from .kinematics import deviator, largest_deviator_eigenvalue
 
@@ -161,21 +159,3 @@ def frictional_stress(exx, eyy, exy, p_c, sin_phi, n, delta_min, model, n_rule, 
         a = tension_cutoff(p, a, s_max)
     two_mu = SQRT2 * a / delta
     return (p, a, 0.5 * two_mu, -p + two_mu * s11, -p + two_mu * s22, -p + two_mu * s33, two_mu * s12)
-
-
-def material_constants(material):
-    """The kernel arguments (sin_phi, n, delta_min, model, n_rule, cutoff) of a GranularMaterial.
-
-    The material has checked its own ranges; this adds the one check that depends on the
-    combination: n_rule "mfix" uses n = sqrt3/(2 sin phi) when dilating, which must exceed 1, so phi
-    must be below 60 deg. Raises InputError naming solids.phi_deg otherwise.
-    """
-    sin_phi = math.sin(material.phi)
-    n_rule = N_RULE_CODES[material.n_rule]
-    model = MODEL_CODES[material.stress_model]
-    if n_rule == N_MFIX and model == SRIVASTAVA_SUNDARESAN and not never_tensile_n(sin_phi) > 1.0:
-        raise InputError(
-            f"solids.phi_deg = {material.phi_deg!r} is out of range for solids.n_rule = 'mfix': "
-            "valid 0 < solids.phi_deg < 60 (deg), where n = sqrt(3)/(2 sin phi) > 1"
-        )
-    return (sin_phi, float(material.n), float(material.delta_min), model, n_rule, bool(material.tension_cutoff))

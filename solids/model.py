@@ -35,13 +35,13 @@ from .momentum_solve import PlasticMomentumSolver, WallFriction
 from .outflow import Outflow
 from .particles import Particles, seed_block
 from .strain_rate_operator import StrainRateOperator
+from .stress_constants import stress_constants
 from .transfers import (fill_ghosts, grid_to_loaded_particles, grid_to_particles, loaded_face_masks,
                         particles_to_grid)
 from .spacing import compact_loose, displace_particles, spacing_displacement
 from .velocity_memory import advected_velocity
 from .walls import (SIDES, clamp_particles, face_walls, friction_faces, ghost_sign, hold_unstressed_at_no_slip,
                     prescribed_faces, rest_on_no_slip, wall_velocities)
-from .yield_set import model_constants
 
 FULL_CELL_FILL = 0.5  # default: a cell whose particles fill at least this share of it counts as full
 MIN_FULL_CELL_FILL = 0.5  # below it a deposit freezes as a skeleton (the docstring of SolidsModel)
@@ -139,7 +139,7 @@ class SolidsModel:
         g = self.grid
         self.op = StrainRateOperator(g.nx, g.ny, g.dx, self.signs["left"], self.signs["right"],
                                      self.signs["bottom"], self.signs["top"])
-        self.solver = PlasticMomentumSolver(self.op, model_constants(self.material), tol=tol,
+        self.solver = PlasticMomentumSolver(self.op, stress_constants(self.material).yield_set(), tol=tol,
                                             max_iterations=max_iterations, anderson=anderson,
                                             loaded_edge=loaded_edge, method=method)
         # e0 of a unit tangential velocity of each wall alone, for the wall shear (fixed by the grid)

@@ -23,7 +23,8 @@ import numpy as np
 from numba import njit, prange
 
 from .critical_pressure import critical_pressure
-from .frictional_stress import frictional_stress, material_constants
+from .frictional_stress import frictional_stress
+from .stress_constants import stress_constants
 from .kinematics import node_shear_rate
 
 FIELDS = ("p", "A", "mu", "sxx", "syy", "szz", "sxy")
@@ -83,9 +84,9 @@ def frictional_stress_field(u, v, nu, dx, material, *, node_shear=None, out=None
     gives a CellStress of preallocated C-contiguous float64 arrays to fill (no allocation per step).
 
     Returns a :class:`CellStress`. Raises ValueError for mismatched shapes and InputError for a
-    material the kernel cannot use (see :func:`solids.frictional_stress.material_constants`).
+    material the kernel cannot use (see :func:`solids.stress_constants.stress_constants`).
     """
-    sin_phi, n, delta_min, model, n_rule, cutoff = material_constants(material)
+    sin_phi, n, delta_min, model, n_rule, cutoff = stress_constants(material).point_law()
     u = np.ascontiguousarray(u, dtype=np.float64)
     v = np.ascontiguousarray(v, dtype=np.float64)
     nu = np.ascontiguousarray(nu, dtype=np.float64)

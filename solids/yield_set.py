@@ -40,10 +40,8 @@ import math
 import numpy as np
 from numba import njit
 
-from .frictional_stress import N_RULE_CODES, shape_exponent
-
-MODEL_SS = 0        # Srivastava–Sundaresan, one n
-MODEL_CRITICAL = 1  # critical-state (Schaeffer)
+from .frictional_stress import CRITICAL_STATE as MODEL_CRITICAL  # critical-state (Schaeffer)
+from .frictional_stress import SRIVASTAVA_SUNDARESAN as MODEL_SS  # Srivastava–Sundaresan
 
 
 @njit(cache=True)
@@ -315,16 +313,5 @@ def project_critical_state(sxx, syy, szz, sxy, p_c, kappa, r, sin_phi):
     return -p + f * dxx, -p + f * dyy, -p + f * dzz, f * sxy
 
 
-def model_constants(material):
-    """(sin phi, n_dil, n_com, model code, cutoff) of a GranularMaterial for the kernels."""
-    sin_phi = math.sin(material.phi)
-    if material.stress_model == "critical-state":
-        return sin_phi, 2.0, 2.0, MODEL_CRITICAL, False
-    # the rule's exponent on each branch, from the point law's own switch (dilating div > 0, compacting < 0)
-    rule, n = N_RULE_CODES[material.n_rule], float(material.n)
-    n_dil, n_com = shape_exponent(1.0, sin_phi, n, rule), shape_exponent(-1.0, sin_phi, n, rule)
-    return sin_phi, n_dil, n_com, MODEL_SS, bool(material.tension_cutoff)
-
-
-__all__ = ["project_pq", "project_pq_warm", "project_principal", "project_stress", "project_stress_warm", "project_critical_state", "model_constants", "MODEL_SS", "MODEL_CRITICAL"]
+__all__ = ["project_pq", "project_pq_warm", "project_principal", "project_stress", "project_stress_warm", "project_critical_state", "MODEL_SS", "MODEL_CRITICAL"]
 _ = np  # numpy kept for callers that vectorise around these kernels

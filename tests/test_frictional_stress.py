@@ -11,12 +11,14 @@ from hypothesis import assume, given, settings, strategies as st
 from solids.critical_pressure import (NU_CAP_FRACTION, critical_pressure, critical_pressure_cells,
                                       critical_pressure_derivative)
 from solids.frictional_stress import (CRITICAL_STATE, N_FIXED, N_MC_COMPACTION, N_MFIX, SRIVASTAVA_SUNDARESAN,
-                                      compaction_ratio, frictional_stress, material_constants,
+                                      compaction_ratio, frictional_stress,
                                       never_tensile_n, yield_function)
 from solids.kinematics import deviator, node_shear_rate, strain_rate_norm
+from solids.model import SolidsModel
+from solids.stress_constants import stress_constants
 from solids.stress_field import frictional_stress_field
 from twophase.errors import InputError
-from twophase.scene import GranularMaterial
+from twophase.scene import Block, Domain, GranularMaterial, Scene, TimeControl
 
 SIN30 = 0.5
 N_SS = never_tensile_n(SIN30)            # sqrt(3)/(2 sin phi) = 1.732
@@ -310,7 +312,7 @@ def test_grid_kernel_matches_the_point_functions(kw):
     m = GranularMaterial(**kw)
     out = frictional_stress_field(u, v, nu, dx, m)
     exx, eyy, exy = _cell_rates(u, v, dx)
-    sin_phi, n, dmin, model, n_rule, cutoff = material_constants(m)
+    sin_phi, n, dmin, model, n_rule, cutoff = stress_constants(m).point_law()
     for i in range(nx):
         for j in range(ny):
             p_c = critical_pressure(nu[i, j], m.nu_min, m.nu_max, m.C)
@@ -326,7 +328,7 @@ def test_grid_kernel_uses_a_given_node_shear_and_fills_given_arrays():
     first = frictional_stress_field(u, v, nu, dx, m, node_shear=gamma)
     again = frictional_stress_field(u, v, nu, dx, m, node_shear=gamma, out=first)
     assert again is first
-    r = frictional_stress(0.0, 0.0, 0.5, critical_pressure(0.55, 0.4, 0.64, m.C), *material_constants(m))
+    r = frictional_stress(0.0, 0.0, 0.5, critical_pressure(0.55, 0.4, 0.64, m.C), *stress_constants(m).point_law())
     assert np.allclose(first.sxy, r[6]) and np.allclose(first.p, r[0])
 
 
@@ -363,9 +365,15 @@ def test_bad_material_parameters_raise_input_error_naming_them(kw, name):
 
 
 def test_mfix_rule_needs_phi_below_60_degrees():
+    """n = sqrt(3)/(2 sin phi) <= 1 at phi >= 60 deg: no yield surface. Refused by the point law and
+    by the implicit solver alike (the solver's constants once let phi = 65 deg run with n = 0.956)."""
     with pytest.raises(InputError, match=r"solids\.phi_deg"):
-        material_constants(GranularMaterial(phi_deg=65.0, n_rule="mfix"))
+        stress_constants(GranularMaterial(phi_deg=65.0, n_rule="mfix"))
+    scene = Scene(solids=GranularMaterial(phi_deg=65.0, n_rule="mfix"), domain=Domain(0.2, 0.2, 0.05),
+                  blocks=(Block(0.0, 0.2, 0.0, 0.1, 0.5),), time=TimeControl(end_time=0.1))
+    with pytest.raises(InputError, match=r"solids\.phi_deg.*60"):
+        SolidsModel(scene)
     with pytest.raises(InputError, match=r"solids\.phi_deg"):
         frictional_stress_field(np.zeros((2, 1)), np.zeros((1, 2)), np.full((1, 1), 0.5), 0.1,
                                 GranularMaterial(phi_deg=65.0, n_rule="mfix"))
-    assert material_constants(GranularMaterial(phi_deg=65.0, n_rule="fixed", n=5.0))[1] == 5.0
+    assert stress_constants(GranularMaterial(phi_deg=65.0, n_rule="fixed", n=5.0)).n == 5.0

@@ -12,7 +12,8 @@ from hypothesis import assume, given, settings, strategies as st
 
 from solids.frictional_stress import (CRITICAL_STATE, N_FIXED, N_MC_COMPACTION, N_MFIX, SRIVASTAVA_SUNDARESAN,
                                       frictional_stress)
-from solids.yield_set import MODEL_CRITICAL, MODEL_SS, model_constants, project_principal, project_stress
+from solids.stress_constants import stress_constants
+from solids.yield_set import MODEL_CRITICAL, MODEL_SS, project_principal, project_stress
 from twophase.scene import GranularMaterial
 
 SIN_PHI = 0.5                                # phi = 30 deg
@@ -126,13 +127,13 @@ def test_point_law_critical_state_projects_back(theta, psi, t, p_c):
     assert frob(y - sigma) <= 1e-8 * p_c * (1.0 + t), (sigma, y)
 
 
-def test_model_constants_of_materials():
+def test_yield_set_constants_of_materials():
     m = GranularMaterial(phi_deg=30.0, n=5.0)
-    assert model_constants(m) == pytest.approx((0.5, 5.0, 5.0, MODEL_SS, True))
+    assert stress_constants(m).yield_set() == pytest.approx((0.5, 5.0, 5.0, MODEL_SS, True))
     m = GranularMaterial(phi_deg=30.0, n_rule="mfix", tension_cutoff=False)
-    s, nd, nc, mod, cut = model_constants(m)
+    s, nd, nc, mod, cut = stress_constants(m).yield_set()
     assert (nd, nc, mod, cut) == (pytest.approx(N_NEVER_TENSILE), 1.03, MODEL_SS, False)
-    assert model_constants(GranularMaterial(stress_model="critical-state"))[3] == MODEL_CRITICAL
+    assert stress_constants(GranularMaterial(stress_model="critical-state")).yield_set()[3] == MODEL_CRITICAL
 
 
 def test_mc_compaction_rule_moves_the_cap_tip_and_keeps_the_dilation_branch():
@@ -141,7 +142,7 @@ def test_mc_compaction_rule_moves_the_cap_tip_and_keeps_the_dilation_branch():
     section 3): 1.112 p_c with n_com = 1.03, against 2.441 p_c for n = 5 throughout. A point that
     projects onto the dilation side (p < p_c) lands where it does for n = 5 throughout."""
     m = GranularMaterial(phi_deg=30.0, n=5.0, n_rule="mc-compaction")
-    assert model_constants(m) == pytest.approx((0.5, 5.0, 1.03, MODEL_SS, True))
+    assert stress_constants(m).yield_set() == pytest.approx((0.5, 5.0, 1.03, MODEL_SS, True))
     p_c = 100.0
     squeeze = np.array([-10.0, -10.0, -10.0, 0.0]) * p_c
     assert -proj(squeeze, p_c, *MC_COMPACTION)[:3].mean() == pytest.approx(p_c * (1.03 / 0.03) ** 0.03, rel=1e-9)
