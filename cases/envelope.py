@@ -24,8 +24,6 @@ import csv
 import math
 from pathlib import Path
 
-import numpy as np
-
 from twophase.errors import InputError, check_range
 
 DEFAULT_NS = (1.03, "ss", 2.0, 5.0)

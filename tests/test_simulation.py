@@ -10,6 +10,7 @@ import heat_case
 from cases.runner import run_case
 from runfile_checks import assert_xdmf_consistent, heat
 from twophase.errors import BlowUpError
+from twophase.model import NO_SOLVE
 from twophase.results import Result
 from twophase.simulation import Simulation
 
@@ -180,3 +181,21 @@ def test_a_blow_up_raised_by_stable_dt_marks_the_run_file(tmp_path):
     r = Result.open(tmp_path / "s.h5")
     assert r.status == "blow-up"
     assert_stopped_cleanly(r)
+
+
+class _ClaimsSolverSeries(heat_case.HeatModel):
+    """A model with an iterative solve whose own diagnostics reuse a name of the loop's solve records."""
+
+    def solver_status(self):
+        return NO_SOLVE
+
+    def diagnostics(self):
+        return {**super().diagnostics(), "unconverged_steps": 0.0}
+
+
+def test_a_diagnostic_may_not_take_the_name_of_a_solve_record(tmp_path):
+    """The loop's unconverged_steps must not be silently replaced by (or replace) a model's own series."""
+    scene, _, values = heat(n=8, end_time=0.5, output_interval=0.25)
+    model = _ClaimsSolverSeries(scene, values["kappa"], values["amplitude"])
+    with pytest.raises(ValueError, match="unconverged_steps.*reserved"):
+        Simulation(scene, model, tmp_path / "s.h5", progress=False).run()

@@ -278,9 +278,12 @@ class Simulation:
                 raise ValueError(f"extra series repeat model diagnostics: {sorted(clash)}")
             extra.update(more)
         if hasattr(model, "solver_status"):
-            extra.update({"solver_iterations": float(self._iterations),
-                          "solver_iterations_total": float(self.total_iterations),
-                          "solver_residual": self._residual, "unconverged_steps": float(self.unconverged_steps)})
+            solve = dict(zip(SOLVER_SERIES, (float(self._iterations), float(self.total_iterations), self._residual,
+                                             float(self.unconverged_steps))))
+            clash = set(solve) & set(extra)
+            if clash:
+                raise ValueError(f"series names {sorted(clash)} are reserved for the solver's records")
+            extra.update(solve)
         clash = set(extra) & set(LOOP_SERIES)
         if clash:
             raise ValueError(f"series names {sorted(clash)} are reserved for the loop")

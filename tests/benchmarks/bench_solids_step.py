@@ -14,10 +14,7 @@ import sys
 import time
 from collections import defaultdict
 
-import twophase  # noqa: F401  (first, before numpy: its one-thread OpenBLAS default)
-import numpy as np
-
-import twophase as tp
+import twophase as tp  # first, before numpy: its one-thread OpenBLAS default
 import solids.model as sm
 import solids.momentum_solve as ms
 
