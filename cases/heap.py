@@ -23,7 +23,7 @@ wedge_half_base centred on the floor, at nu0 and at rest, is released at t = 0 a
 settle_time. It tests slope stability without the avalanches that build a poured heap
 (tests/validation/static_wedge.py sweeps the slope).
 
-What a heap should do (targets.md, "Heaps"): a cohesionless Mohr-Coulomb slope is stable up to
+What a heap should do (tests/validation/heap.md): a cohesionless Mohr-Coulomb slope is stable up to
 beta = phi (factor of safety tan phi / tan beta), so a heap formed slowly stands at its friction
 angle and then stays at rest; the issue asks for phi +- 3 deg and rest (max speed below
 REST_SPEED) within 1 s of the feed stopping (at_rest_within). **That is not met, and at phi = 30

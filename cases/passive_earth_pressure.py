@@ -10,7 +10,7 @@ translates into the soil. The result is the coefficient of passive earth pressur
 against the wall displacement S/H, F_h the horizontal force per unit width on the wall. References:
 Rankine (smooth wall, critical state) Kp = (1 + sin phi)/(1 - sin phi) = 3.12 at phi = 31 deg; with
 wall friction delta = 19.2 deg the horizontal component lies between Terzaghi's log-spiral 5.12 and
-Coulomb's 5.87 (targets.md).
+Coulomb's 5.87 (docs/theory.md §5).
 
 The frame of the wall. The model is rate independent and Galilean invariant, so the run is done in
 the frame moving with the wall: the wall stands at x = 0 and is measured exactly there (no moving
@@ -176,7 +176,7 @@ def envelope_branch(result, within=0.6) -> dict:
     """Where the stressed cells within ``within`` m of the wall sit on the envelope at the end of
     the run: the share on the dilation branch (p < p_c, report eq. 6 with div v > 0) and the
     median p/p_c. On that branch the envelope allows the stress ratio
-    q/p = sqrt(2) sin(phi) (n - (n - 1) b), b = (p/p_c)^(1/(n-1)) (equations.md section 4), which
+    q/p = sqrt(2) sin(phi) (n - (n - 1) b), b = (p/p_c)^(1/(n-1)) (docs/theory.md §3), which
     grows with n at a given p/p_c < 1: the measured reason why Kp grows with n here."""
     from solids.critical_pressure import critical_pressure_cells
     nu = result.field("nu").data

@@ -5,7 +5,7 @@ laminar flow with the parabolic profile
 
     u(y) = G y (h - y) / (2 mu),      centre speed  u_c = G h^2 / (8 mu)
 
-(targets.md, "Fluid solver"). The channel is periodic in x (four cells long: the flow does not vary
+The channel is periodic in x (four cells long: the flow does not vary
 along it), and the mean gradient G enters as the body acceleration g_x = G / rho, the same force per
 volume; the computed pressure is then the periodic remainder, zero here. The fluid starts at rest
 and approaches the profile on the viscous time h^2/nu: the slowest mode decays as

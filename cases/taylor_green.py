@@ -6,8 +6,8 @@ On the periodic box [0, 2 pi]^2 (m) with wavenumber k = 1 1/m,
     p = (rho U0^2 / 4) (cos 2x + cos 2y) e^(-4 nu t)
 
 solves the incompressible Navier-Stokes equations exactly (Taylor & Green 1937): advection is
-balanced by the pressure gradient and only viscosity acts, so the amplitude decays as e^(-2 nu t)
-(targets.md, "Fluid solver"). The Reynolds number is Re = U0 L / nu with L = 1/k = 1 m; the fluid
+balanced by the pressure gradient and only viscosity acts, so the amplitude decays as e^(-2 nu t).
+The Reynolds number is Re = U0 L / nu with L = 1/k = 1 m; the fluid
 has rho = 1000 kg/m^3 and mu = rho U0 L / Re. There is no gravity.
 
 Recorded besides the model's series: ``amplitude`` (m/s, the projection of u on the vortex mode),

@@ -7,7 +7,7 @@ On the cells of the MAC grid we solve
 
 with beta on the faces (beta_u on vertical faces, beta_v on horizontal ones). For the fluid alone
 beta = 1/rho; in the two-phase mode it carries the fluid fraction, beta = (1 - nu)/rho_f, and f the
-mixture divergence (equations.md section 6). Boundary sides are
+mixture divergence (docs/theory.md §6). Boundary sides are
 
 * ``neumann``: no flux through the boundary face (its velocity is prescribed);
 * ``dirichlet``: p = 0 on the boundary face, ``beta_F (0 - p_C) / (dx/2)`` -- second order overall;
@@ -15,15 +15,16 @@ mixture divergence (equations.md section 6). Boundary sides are
 
 The matrix A = -(discrete operator) is symmetric positive semi-definite. It is solved by conjugate
 gradients preconditioned with one V-cycle of a Ruge-Stueben (classical) AMG hierarchy from pyamg
-(or smoothed aggregation): RS is the faster of the two on this five-point operator (solver-notes.md:
-1.6-1.9 us per unknown for setup and solve). When no side is Dirichlet the constant is a null
+(or smoothed aggregation): RS is the faster of the two on this five-point operator
+(tests/benchmarks/bench_fluid_poisson.py times both). When no side is Dirichlet the constant is a null
 vector: the right-hand side is made mean-free (its mean is the compatibility defect, kept in
 ``compatibility_defect``), the search directions are kept mean-free, and the mean of p is set to 0.
 
 The hierarchy is the expensive part of a solve. It is built once and kept while the coefficients are
 unchanged: :meth:`PressureSolver.set_coefficients` compares the new beta with the old (exactly) and
 rebuilds only when they differ. Reusing a hierarchy for a changed operator is slower than rebuilding
-(solver-notes.md), so a change always rebuilds.
+(for an operator that changed by more than a few per cent), so a change always rebuilds;
+tests/benchmarks/bench_fluid_flow.py measures what reuse saves when it is unchanged.
 """
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
 """The yield envelope of the frictional model in principal-stress space (report CHC-PR-072 Figure 1,
-eq. 3-7; Srivastava & Sundaresan 2003; equations.md section 4 item 6).
+eq. 3-7; Srivastava & Sundaresan 2003; docs/theory.md §4 item 6).
 
 The stress of :func:`solids.frictional_stress.frictional_stress` is an isotropic function of the
 strain rate: it shares the strain rate's principal axes, and with Delta_min = 0 it does not depend on

@@ -1,5 +1,5 @@
 """Kinematics of the solids: strain rate, its deviator and the regularised norm Delta
-(equations.md section 2; report CHC-PR-072 eq. 4; Srivastava & Sundaresan 2003).
+(docs/theory.md §2; report CHC-PR-072 eq. 4; Srivastava & Sundaresan 2003).
 
 The motion is two-dimensional plane strain: the velocity is (v_x, v_y) in the x-y plane, so
 eps_33 = eps_13 = eps_23 = 0. The stress model uses the *three-dimensional* deviator
@@ -41,7 +41,7 @@ from numba import njit
 def deviator(exx, eyy, exy):
     """3-D deviator (S_11, S_22, S_33, S_12) (1/s) of the plane-strain rate (exx, eyy, exy) (1/s).
 
-    S = eps - 1/3 (div v) I with div v = exx + eyy and eps_33 = 0 (equations.md section 2).
+    S = eps - 1/3 (div v) I with div v = exx + eyy and eps_33 = 0 (docs/theory.md §2).
     """
     third = (exx + eyy) / 3.0
     return exx - third, eyy - third, -third, exy

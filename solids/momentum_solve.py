@@ -1,7 +1,7 @@
 """The implicit momentum step of a rigid-plastic material: an augmented-Lagrangian (ALG2) solve.
 
 One step of rho nu Dv/Dt = div sigma + rho nu g, with sigma in the yield set K of the frictional
-model and obeying normality, is the convex problem (equations.md section 3; solver-notes.md)
+model and obeying normality, is the convex problem (docs/theory.md §3 and §7)
 
     min over face velocities u:  sum_f m_f / (2 dt) |u_f - u*_f|^2 + sum_k w_k psi_k(B_k u + e0_k)
                                  + sum_walls L_f tau_f |u_f - U_f|                     (Coulomb walls)
@@ -19,7 +19,7 @@ strain rate gamma = B u + e0 and its multiplier lambda, which converges to the s
 W holds the quadrature weights (shear rows twice: Frobenius product). Step 2 is Moreau's identity
 for the proximal map of psi / r; see solids/yield_set.py for the projection.
 
-Why this solver (measured, tests/benchmarks/bench_solids_step.py and solver-notes.md): the
+Why this solver (measured, tests/benchmarks/bench_solids_step.py; docs/theory.md §7): the
 alternatives regularise the rigid zones with Delta_min, which makes the viscosity span ten orders of
 magnitude, needs a Picard loop of tens to hundreds of linear solves per step, and lets the
 "stagnant" material creep at Delta_min * L. Here the matrix does not depend on the stress at all, so

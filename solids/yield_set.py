@@ -1,6 +1,6 @@
 """Projection of a stress onto the convex yield set K of the frictional model.
 
-equations.md section 3 shows that the Srivastava–Sundaresan stress (report CHC-PR-072 eq. 3, 5-7) is
+docs/theory.md §3 shows that the Srivastava–Sundaresan stress (report CHC-PR-072 eq. 3, 5-7) is
 an associated flow rule on a convex set: in the plane of the pressure p (compression positive) and
 the deviatoric magnitude q = |sigma'|, the envelope is traced by the parameter b in [0, n/(n-1)],
 

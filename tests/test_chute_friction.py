@@ -1,6 +1,6 @@
 """The friction a flowing layer mobilises on its shear plane: sin phi, not tan phi.
 
-At the critical state the report's stress is coaxial with the strain rate (equations.md section 4,
+At the critical state the report's stress is coaxial with the strain rate (docs/theory.md §4,
 property 1), so a layer sheared parallel to a rough floor carries sigma_xy / -sigma_yy = sin phi there
 (Davis 1968: tan phi* = sin phi cos psi / (1 - sin phi sin psi), psi = 0). A Coulomb sliding plane
 would carry tan phi. This is why an avalanche keeps flowing on slopes down to atan(sin phi) and a

@@ -1,4 +1,4 @@
-"""The yield envelope (report CHC-PR-072 Figure 1, equations.md section 4 items 2, 3, 6) and the
+"""The yield envelope (report CHC-PR-072 Figure 1, docs/theory.md §4 items 2, 3, 6) and the
 ``envelope`` case / subcommand."""
 import argparse
 import csv

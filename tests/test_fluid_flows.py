@@ -1,4 +1,4 @@
-"""The fluid solver against exact and reference flows (targets.md, "Fluid solver")."""
+"""The fluid solver against exact and reference flows (Taylor & Green 1937, plane Poiseuille flow, Ghia et al. 1982)."""
 import math
 
 import numpy as np

@@ -1,6 +1,6 @@
-"""The frictional stress model: equations.md sections 2-4 (report CHC-PR-072 eq. 3-7).
+"""The frictional stress model: docs/theory.md §2-4 (report CHC-PR-072 eq. 3-7).
 
-Numbers are for p_c = 1, phi = 30 deg, plane strain, as in equations.md section 4.
+Numbers are for p_c = 1, phi = 30 deg, plane strain, as in docs/theory.md §4.
 """
 import math
 
@@ -94,7 +94,7 @@ def test_critical_pressure_cells_is_the_point_function():
     assert np.all(np.isfinite(p_c)) and np.all(np.diff(p_c[0]) >= 0)
 
 
-# --- kinematics (equations.md section 2) -----------------------------------------------------------
+# --- kinematics (docs/theory.md §2) ----------------------------------------------------------------
 def test_deviator_is_traceless_3d_and_norm_is_regularised():
     s11, s22, s33, s12 = deviator(-1.0, 0.0, 0.0)
     assert (s11, s22, s33, s12) == pytest.approx((-2 / 3, 1 / 3, 1 / 3, 0.0))

@@ -1,6 +1,6 @@
 """The heap case and its feed on coarse grids: the feed's bookkeeping (mass inside = fed mass, and
 particles only from the feed), restart with a feed, the slope measurement on a known profile, and
-what a heap must do (targets.md: a slope formed slowly stands at about phi and stays at rest)."""
+what a heap must do (tests/validation/heap.md: a slope formed slowly stands at about phi and stays at rest)."""
 import numpy as np
 import pytest
 
@@ -152,7 +152,7 @@ def test_heap_settings_refuse_bad_input():
         heap.build(resolve(heap.SETTINGS, {"mode": "wedge", "wedge_slope": 36.0, "height": 0.25}))
 
 
-# --- the pour: what a heap does (targets.md) -------------------------------------------------------
+# --- the pour: what a heap does (tests/validation/heap.md) ----------------------------------------
 @pytest.fixture(scope="module")
 def pour20(tmp_path_factory):
     """The default pour (1.2 s of feed, 1 s of settling) at phi = 20 deg on a coarse grid."""
@@ -231,7 +231,7 @@ def test_wedge_mode_seeds_the_triangle_at_rest(tmp_path):
 
 def test_wedge_below_phi_stays_at_rest(tmp_path):
     """A cohesionless slope below phi is statically admissible (factor of safety tan phi / tan beta,
-    targets.md "Heaps"), so a wedge of 16 deg at phi = 20 must stay where it is: measured 5.4e-7 m/s
+    Nedderman 1992, ch. 2), so a wedge of 16 deg at phi = 20 must stay where it is: measured 5.4e-7 m/s
     after 1 s, slope unchanged to 0.01 deg (default n = 5 envelope, nu0 = 0.55)."""
     s = wedge(tmp_path, phi=20, wedge_slope=16.0).series
     assert s["max_speed"].max() < 1e-4

@@ -105,7 +105,7 @@ def cs_runs(tmp_path_factory):
 
 def test_wall_friction_is_mobilised_when_the_floor_can_carry_the_difference(cs_runs):
     """With wall friction delta = 19.2 deg the soil rises along the wall and the friction raises
-    Kp,h (log-spiral 5.12, Coulomb 5.87 against Rankine's 3.12: targets.md) — on the rough floor,
+    Kp,h (log-spiral 5.12, Coulomb 5.87 against Rankine's 3.12: docs/theory.md §5) — on the rough floor,
     which carries the difference between the force on the wall and at the far end. On a smooth
     floor both ends carry the same force, so the bed fails at the weaker, smooth far end and the
     wall friction changes nothing (measured at dx = 0.1: 4.60 and 3.28 on the rough floor, mobilised

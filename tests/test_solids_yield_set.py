@@ -138,8 +138,8 @@ def test_yield_set_constants_of_materials():
 
 def test_mc_compaction_rule_moves_the_cap_tip_and_keeps_the_dilation_branch():
     """n_rule "mc-compaction": the report's n = 5 where p < p_c, 1.03 where p > p_c. An isotropic
-    compression far beyond the cap projects onto its tip, p = p_c (n/(n-1))^(n-1) (equations.md
-    section 3): 1.112 p_c with n_com = 1.03, against 2.441 p_c for n = 5 throughout. A point that
+    compression far beyond the cap projects onto its tip, p = p_c (n/(n-1))^(n-1) (docs/theory.md
+    §3): 1.112 p_c with n_com = 1.03, against 2.441 p_c for n = 5 throughout. A point that
     projects onto the dilation side (p < p_c) lands where it does for n = 5 throughout."""
     m = GranularMaterial(phi_deg=30.0, n=5.0, n_rule="mc-compaction")
     assert stress_constants(m).yield_set() == pytest.approx((0.5, 5.0, 1.03, MODEL_SS, True))

@@ -8,7 +8,7 @@ For each (phi, beta) pair (the lists pair up) and each dx, a long layer 0.05 m t
 rough floor tilted by beta, from 0.3 m/s (tests/chute_runs.py). It prints the acceleration of its
 middle, the basal friction mu that implies (a = g (sin beta - mu cos beta)), the stress ratio
 sigma_xy / -sigma_yy of the sheared bottom row, and the two predictions: mu = sin phi, the report's
-critical state sheared parallel to the floor (equations.md section 4, property 1; Davis 1968 with no
+critical state sheared parallel to the floor (docs/theory.md §4, property 1; Davis 1968 with no
 dilatancy), and mu = tan phi, a Coulomb sliding plane. With beta between atan(sin phi) and phi the
 first predicts a layer that speeds up, the second one that stops. It also prints the floor's recorded
 shear over the layer's normal weight ("floor"). --velocity-memory starts each step from the carried

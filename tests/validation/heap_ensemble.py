@@ -12,7 +12,7 @@ the slope's swing over the second half of the feed, time to rest after the feed 
 ensemble: mean and standard deviation of the slope, how many runs are within phi +- 3 deg, and how
 many are at rest (max speed < 1e-3 m/s to the end, reached within 1 s of the feed stopping), and in
 how many the heap grew up to the inlet (heap.inlet_clearance below one cell: the feed then inserts
-its rows into the heap, so the slope measures the inlet height). Target (targets.md, "Heaps"; the
+its rows into the heap, so the slope measures the inlet height). Target (tests/validation/heap.md; the
 issue): slope = phi +- 3 deg, at rest within 1 s. --gentle pours the gentle protocol of
 cases/heap.py (heap.GENTLE_POUR), whose slope depends far less on dx and the step. Draws
 slope_ensemble.png (every run, the mean +- one standard deviation, the band) and writes
