@@ -46,35 +46,26 @@ from pathlib import Path
 
 import numpy as np
 
-from cases.settings import (SOLVER_SETTINGS, STRESS_MODEL_SETTINGS, SPACING_TOLERANCE, Setting,
-                            with_defaults)
+from cases.settings import Setting, with_defaults
+from cases.solids_settings import G, MATERIAL_SETTINGS, STEP_SETTINGS, granular_material, solver_options
 from solids.model import SolidsModel
 from twophase.errors import InputError
-from twophase.scene import Block, Boundaries, Domain, GranularMaterial, Scene, TimeControl, Wall
+from twophase.scene import Block, Boundaries, Domain, Scene, TimeControl, Wall
 
 NAME = "bin-flow"
 SUMMARY = "discharge of a 0.5 m bin through a 0.1 m floor aperture: nu, velocity, aperture speed (report section 4, Figs. 8-10)"
-G = 9.81
-L_REF = 1.0  # m, the length scale of C = c' rho_s g L (report)
 
 SETTINGS = (
-    *with_defaults(STRESS_MODEL_SETTINGS, model="critical-state"),
-    Setting("phi", 20.0, "deg", "angle of internal friction (report: 20)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
+    *with_defaults(MATERIAL_SETTINGS, model="critical-state", phi=20.0),
     Setting("wall_friction", 20.0, "deg", "Coulomb friction angle delta of the walls and floor (0: smooth)", lo=0.0, hi=90.0, hi_open=True),
     Setting("bin_width", 0.5, "m", "bin width W (report: 0.5)", lo=0.05, hi=10.0),
     Setting("aperture", 0.1, "m", "width D of the slot centred in the floor (report: 0.1; 0: a closed bin)", lo=0.0),
     Setting("fill_height", 1.0, "m", "initial fill height (at least about the bin width for a steady rate)", lo=0.01, hi=20.0),
     Setting("end_time", 3.5, "s", "duration (report: 3.5)", lo=0.0, lo_open=True),
     Setting("dx", 0.02, "m", "grid spacing (cells across the aperture: aperture/dx)", lo=0.002, hi=0.1),
-    Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),
-    Setting("cfl", 0.5, "", "CFL number of the adaptive step", lo=0.0, hi=1.0, lo_open=True),
     Setting("nu0", 0.53, "", "initial solids fraction (report section 3 value)", lo=0.0, hi=1.0, lo_open=True, hi_open=True),
-    Setting("density", 3000.0, "kg/m^3", "density rho_s of the solid material", lo=0.0, lo_open=True),
-    Setting("nu_min", 0.4, "", "solids fraction below which the material carries no stress", lo=0.0, hi=1.0, hi_open=True),
-    Setting("nu_max", 0.64, "", "maximum packing", lo=0.0, hi=1.0, lo_open=True, hi_open=True),
-    Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
     Setting("outputs", 35, "", "number of outputs over the run", lo=1, hi=10000),
-    *SOLVER_SETTINGS,
+    *STEP_SETTINGS,
 )
 
 
@@ -85,9 +76,7 @@ def build(settings: dict):
     if D >= width:
         raise InputError(f"setting aperture = {D} m is out of range: valid 0 <= aperture < bin_width ({width:g} m)")
     height = dx * math.ceil(s["fill_height"] * 1.1 / dx - 1e-9)
-    material = GranularMaterial(density=s["density"], phi_deg=s["phi"], stress_model=s["model"], n=s["n"],
-                                n_rule=s["n_rule"], nu_min=s["nu_min"], nu_max=s["nu_max"],
-                                C=s["c_prime"] * s["density"] * G * L_REF)
+    material = granular_material(s)
     kind = "friction" if s["wall_friction"] > 0 else "free-slip"
     gaps = ((0.5 * (width - D), 0.5 * (width + D)),) if D > 0 else ()
     walls = Boundaries(left=Wall(kind, friction_deg=s["wall_friction"]),
@@ -101,15 +90,15 @@ def build(settings: dict):
                   particles_per_cell=s["particles_per_cell"],
                   time=TimeControl(end_time=end, dt=s["dt"], cfl=s["cfl"], output_interval=end / s["outputs"],
                                    checkpoint_interval=end / s["outputs"]))  # long runs can be continued
-    model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], method=s["solver"],
-                        spacing_tolerance=SPACING_TOLERANCE, velocity_memory=True)
-    model.case_corner = 0.125 * (width - D)
+    model = SolidsModel(scene, **solver_options(s), velocity_memory=True)
     return scene, model
 
 
-def corner_speeds(model):
-    """(largest, mean) particle speed (m/s) in the two bottom corner boxes of side (W - D)/8."""
-    P, c, W = model.particles, model.case_corner, model.grid.length_x
+def corner_speeds(model, aperture):
+    """(largest, mean) particle speed (m/s) in the two bottom corner boxes of side (W - D)/8,
+    D the aperture (m)."""
+    P, W = model.particles, model.grid.length_x
+    c = 0.125 * (W - aperture)
     m = (P.y < c) & ((P.x < c) | (P.x > W - c))
     if not m.any():
         return 0.0, 0.0
@@ -117,11 +106,11 @@ def corner_speeds(model):
     return float(speed.max()), float(speed.mean())
 
 
-def extra_series(model) -> dict:
+def extra_series(model, settings: dict) -> dict:
     of = model.outflow
     inside = math.fsum(model.particles.mass)
     v_ap = of.aperture_velocity(model.grid_u, model.grid_v, model.mass_u, model.mass_v) if hasattr(model, "grid_u") else 0.0
-    vmax, vmean = corner_speeds(model)
+    vmax, vmean = corner_speeds(model, settings["aperture"])
     return {"discharged_mass": of.discharged_mass,
             "discharge_rate": of.rate(model.time),
             "aperture_velocity": v_ap,

@@ -105,19 +105,18 @@ from pathlib import Path
 
 import numpy as np
 
-from cases.heap_surface import deposit_fill, slope_angle, surface_profile
-from cases.settings import SOLVER_SETTINGS, STRESS_MODEL_SETTINGS, SPACING_TOLERANCE, Setting
+from cases.heap_measures import measure, runout
+from cases.heap_surface import deposit_fill
+from cases.settings import Setting
+from cases.solids_settings import G, MATERIAL_SETTINGS, STEP_SETTINGS, granular_material, solver_options
 from solids.feed import Feed
 from solids.model import SolidsModel
 from solids.particles import seed_block
 from twophase.errors import InputError
-from twophase.scene import Block, Boundaries, Domain, GranularMaterial, Scene, TimeControl, Wall
+from twophase.scene import Block, Boundaries, Domain, Scene, TimeControl, Wall
 
 NAME = "heap"
 SUMMARY = "a heap poured through a narrow feed onto a rough floor, or a column collapse: slope angle against phi"
-G = 9.81
-L_REF = 1.0  # m, the length scale of C = c' rho_s g L (as in passive-earth-pressure)
-REST_SPEED = 1e-3  # m/s: the issue's "at rest", max particle speed below this
 #: The gentle pour (tests/validation/heap.md): the same 48 kg/m at a quarter of the rate, landing at
 #: about 0.78 m/s (78 Pa on the apex against the default's 440 Pa), deposits near the critical packing
 #: of the heap's base pressure. Its slope depends far less on dx and the step; it does not come to rest.
@@ -126,30 +125,26 @@ GENTLE_POUR = {"feed_rate": 10.0, "feed_time": 4.8, "feed_speed": 0.1, "feed_cle
 SETTINGS = (
     Setting("mode", "pour", "", "pour through a feed, collapse a column, or release a pre-formed wedge",
             choices=("pour", "collapse", "wedge")),
-    *STRESS_MODEL_SETTINGS,
-    Setting("phi", 30.0, "deg", "angle of internal friction", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
+    *MATERIAL_SETTINGS,
     Setting("floor", "no-slip", "", "the floor: no-slip, or Coulomb friction of angle floor_friction", choices=("no-slip", "friction")),
     Setting("hold_at_floor", True, "", "stress-free grains touching the no-slip floor stick to it (solids/walls.py)"),
     Setting("dilate_to_critical_state", True, "", "a dilating particle stops at the critical packing nu_c(p) of its cell, not at nu_min"),
-    Setting("deposit_packing", 0.0, "", "packing at which landed stress-free material starts to carry stress "
-            "(solids/continuity.py): 0 for the mid packing (nu_min + nu_max)/2, else nu_min < deposit_packing < nu_max",
-            lo=0.0, hi=1.0, hi_open=True),
+    Setting("deposit_packing", 0.0, "", "packing at which landed material starts to carry stress (0: the mid "
+            "packing (nu_min + nu_max)/2)", lo=0.0, hi=1.0, hi_open=True),
     Setting("loaded_edge", False, "", "at the surface, strain rates from stress-carrying neighbours only (solids/strain_rate_operator.py)"),
     Setting("full_cell_fill", 0.5, "", "share of a cell its particles must fill to have their own packing, and to carry stress", lo=0.5, hi=1.0),
     Setting("rest_on_floor", False, "", "grains closer to the no-slip floor than half their spacing do not move into it"),
     Setting("loaded_transfer", False, "", "a stress-carrying particle takes its velocity from stress-carrying faces only"),
     Setting("floor_friction", 30.0, "deg", "floor friction angle (floor = friction)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("dx", 0.025, "m", "grid spacing", lo=0.005, hi=0.1),
-    Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),
-    Setting("cfl", 0.5, "", "CFL number of the adaptive step", lo=0.0, hi=1.0, lo_open=True),
     Setting("length", 1.0, "m", "domain length (floor)", lo=0.1, hi=20.0),
     Setting("height", 0.4, "m", "domain height", lo=0.05, hi=10.0),
     Setting("feed_rate", 40.0, "kg/s per m", "mass rate Q of the feed", lo=0.0, lo_open=True),
     Setting("feed_width", 0.1, "m", "width w of the inlet", lo=0.0, lo_open=True),
     Setting("feed_height", 0.15, "m", "height of the inlet above the floor (where a rising inlet starts)", lo=0.0,
             lo_open=True),
-    Setting("feed_clearance", 0.05, "m", "a rising inlet: it moves up to stay this far above the stressed heap under "
-            "it (0: the inlet stays at feed_height, and a heap that reaches it chokes the feed)", lo=0.0),
+    Setting("feed_clearance", 0.05, "m", "height the inlet keeps above the heap under it (0: the inlet stays at "
+            "feed_height)", lo=0.0),
     Setting("feed_speed", 0.5, "m/s", "downward speed V of the stream at the inlet (nu_f = Q/(rho_s V w) < nu_max)", lo=0.0, lo_open=True),
     Setting("feed_time", 1.2, "s", "the feed runs from t = 0 to feed_time (pour)", lo=0.0, lo_open=True),
     Setting("settle_time", 1.0, "s", "simulated time after the feed stops (pour) or after the release (collapse)", lo=0.0, lo_open=True),
@@ -161,14 +156,10 @@ SETTINGS = (
             hi_open=True),
     Setting("wedge_half_base", 0.35, "m", "wedge: half base of the pre-formed heap", lo=0.0, lo_open=True),
     Setting("nu0", 0.55, "", "initial solids fraction of the column (collapse), the wedge or the bed (pour)", lo=0.0, hi=1.0, lo_open=True, hi_open=True),
-    Setting("density", 3000.0, "kg/m^3", "density rho_s of the solid material", lo=0.0, lo_open=True),
-    Setting("nu_min", 0.4, "", "solids fraction below which the material carries no stress", lo=0.0, hi=1.0, hi_open=True),
-    Setting("nu_max", 0.64, "", "maximum packing", lo=0.0, hi=1.0, lo_open=True, hi_open=True),
     Setting("cap_at_cell_packing", True, "", "no particle packs past its cell's nu (solids/compaction.py; "
             "without it the pour stalls where the stream lands)"),
-    Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
     Setting("outputs", 30, "", "number of outputs over the run", lo=1, hi=10000),
-    *SOLVER_SETTINGS,
+    *STEP_SETTINGS,
 )
 
 
@@ -180,9 +171,7 @@ def build(settings: dict):
     s = settings
     dx = s["dx"]
     length, height = _grid_length(s["length"], dx), _grid_length(s["height"], dx)
-    material = GranularMaterial(density=s["density"], phi_deg=s["phi"], stress_model=s["model"], n=s["n"],
-                                n_rule=s["n_rule"], nu_min=s["nu_min"], nu_max=s["nu_max"],
-                                C=s["c_prime"] * s["density"] * G * L_REF)
+    material = granular_material(s)
     floor = Wall("friction", friction_deg=s["floor_friction"]) if s["floor"] == "friction" else Wall("no-slip")
     walls = Boundaries(left=Wall("free-slip"), right=Wall("free-slip"), bottom=floor, top=Wall("free-slip"))
     pour = s["mode"] == "pour"
@@ -216,14 +205,12 @@ def build(settings: dict):
         feed = Feed(s["feed_rate"], 0.5 * length, s["feed_width"], s["feed_height"], s["feed_speed"], s["feed_time"],
                     s["density"], dx / s["particles_per_cell"], G, s["nu_max"], rise_clearance=s["feed_clearance"],
                     max_height=height - dx)
-    model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"], method=s["solver"], feed=feed,
-                        cap_at_cell_packing=s["cap_at_cell_packing"],
-                        spacing_tolerance=SPACING_TOLERANCE, hold_at_no_slip=s["hold_at_floor"],
+    model = SolidsModel(scene, **solver_options(s), feed=feed,
+                        cap_at_cell_packing=s["cap_at_cell_packing"], hold_at_no_slip=s["hold_at_floor"],
                         dilate_to_critical_state=s["dilate_to_critical_state"],
                         deposit_packing=s["deposit_packing"] or None, loaded_edge=s["loaded_edge"],
                         full_cell_fill=s["full_cell_fill"], particles=particles,
                         rest_on_no_slip=s["rest_on_floor"], loaded_transfer=s["loaded_transfer"])
-    model.case_settings = dict(s)
     return scene, model
 
 
@@ -241,42 +228,8 @@ def wedge_particles(s, length, height):
     return P.keep(P.y < (half - np.abs(P.x - 0.5 * length)) * math.tan(beta))
 
 
-def stream_fall_time(s, inlet_height=None) -> float:
-    """Time (s) for the stream to fall from the inlet to the floor: V t + g t^2 / 2 = y_f, the
-    inlet's height (default feed_height; a rising inlet is higher)."""
-    V, y = s["feed_speed"], s["feed_height"] if inlet_height is None else inlet_height
-    return (-V + math.sqrt(V * V + 2 * G * y)) / G
-
-
-def measure(x, y, t, s, length, feed_stop=None, inlet_height=None):
-    """(Slope, bin centres, h) of particles at (x, y) at time t, settings s (see heap_surface; h is
-    nan in the bins under a falling stream);
-    feed_stop (s): when the feed stopped (default feed_time; earlier if the heap choked the inlet);
-    inlet_height (m): where the inlet is (default feed_height; a rising inlet is higher)."""
-    dx = s["dx"]
-    exclude = None
-    stop = s["feed_time"] if feed_stop is None else feed_stop
-    if s["mode"] == "pour" and t < stop + stream_fall_time(s, inlet_height):
-        half = 0.5 * s["feed_width"] + dx
-        exclude = (0.5 * length - half, 0.5 * length + half)
-    xc, h = surface_profile(x, y, length, dx, 0.5 * dx / s["particles_per_cell"], exclude)
-    base = s["bed_depth"] if s["mode"] == "pour" else 0.0
-    return slope_angle(xc, np.maximum(h - base, 0.0)), xc, h
-
-
-def runout(x, s, length) -> float:
-    """Collapse: the front's advance beyond the column, max x_p + h/2 - column_width (m). The
-    half base (pour, wedge), the larger distance from the domain centre to a particle's far side (m)."""
-    if not len(x):
-        return 0.0
-    half = 0.5 * s["dx"] / s["particles_per_cell"]
-    if s["mode"] == "collapse":
-        return float(x.max() + half - s["column_width"])
-    return float(np.abs(x - 0.5 * length).max() + half)
-
-
-def extra_series(model) -> dict:
-    s, P, mat = model.case_settings, model.particles, model.material
+def extra_series(model, settings: dict) -> dict:
+    s, P, mat = settings, model.particles, model.material
     length = model.grid.length_x
     stop = model.feed.stop_time if model.feed is not None else None
     inlet = model.feed.height if model.feed is not None else None
@@ -287,7 +240,7 @@ def extra_series(model) -> dict:
     nan0 = (lambda f: f.angle_deg if f is not None else 0.0)
     extra = {}
     if s["mode"] == "pour":
-        extra["inlet_clearance"] = inlet_clearance(model)
+        extra["inlet_clearance"] = inlet_clearance(model, s["dx"])
         extra["feed_stop"] = stop
         extra["feed_height"] = model.feed.height
     return {"slope_angle": _finite(slope.angle_deg), "slope_left": nan0(slope.left), "slope_right": nan0(slope.right),
@@ -303,7 +256,7 @@ def _finite(v):
     return v if math.isfinite(v) else 0.0
 
 
-def inlet_clearance(model) -> float:
+def inlet_clearance(model, dx) -> float:
     """Pour: the height (m) of the inlet (feed_height, or where a rising inlet has moved to) above
     the top of the stressed material under it and a cell either side (the heap, not the falling
     stream, which is stress-free); the inlet height while nothing there carries stress. When the
@@ -314,39 +267,8 @@ def inlet_clearance(model) -> float:
     stressed = model.stressed_particles()
     if stressed is None:
         return feed.height
-    top = feed.stressed_top(P.x, P.y, stressed, margin=model.case_settings["dx"])
+    top = feed.stressed_top(P.x, P.y, stressed, margin=dx)
     return feed.height if top is None else feed.height - top
-
-
-def feed_stop_time(result) -> float:
-    """Pour: the time (s) the feed stopped, feed_time or the time the heap choked the inlet."""
-    if "feed_stop" in result.series:
-        return float(result.series["feed_stop"][-1])
-    return float(result.settings["feed_time"])
-
-
-def rest_time(result, threshold=None) -> float:
-    """The first output time (s) from which max_speed stays below threshold (m/s, default
-    REST_SPEED) to the end; nan if never."""
-    threshold = REST_SPEED if threshold is None else threshold
-    v, t = result.series["max_speed"], result.series["time"]
-    above = np.flatnonzero(v >= threshold)
-    if not len(above):
-        return float(t[0])
-    k = above[-1] + 1
-    return float(t[k]) if k < len(t) else math.nan
-
-
-def rest_after_feed(result) -> float:
-    """Pour: how long (s) after the feed stopped (feed_stop_time) the heap came to rest for good
-    (rest_time, at REST_SPEED); nan if it never did."""
-    return rest_time(result) - feed_stop_time(result)
-
-
-def at_rest_within(result, seconds=1.0) -> bool:
-    """The issue's rest criterion for a pour: max_speed below REST_SPEED from some output no later
-    than ``seconds`` after the feed stopped to the end of the run."""
-    return bool(rest_after_feed(result) <= seconds + 1e-9)
 
 
 def plot(result, out_dir) -> list[Path]:

@@ -22,11 +22,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 from cases.figure_files import save_figure  # noqa: E402
 import numpy as np  # noqa: E402
 
-from cases import heap  # noqa: E402
+from cases import heap_measures  # noqa: E402
 from solids.envelope import critical_state_flow_angle  # noqa: E402
 from twophase.output import complete_checkpoints, read_checkpoint  # noqa: E402
 
-REST_SPEED = heap.REST_SPEED  # m/s
+REST_SPEED = heap_measures.REST_SPEED  # m/s
 
 
 def slope_against_phi_axes(ax, band=3.0):
@@ -65,7 +65,7 @@ def figures(result, out_dir: Path) -> list[Path]:
     s = _settings(result)
     length = result.grid.nx * result.grid.dx
     snaps = _snapshots(result)
-    stop = heap.feed_stop_time(result) if s["mode"] == "pour" else None
+    stop = heap_measures.feed_stop_time(result) if s["mode"] == "pour" else None
     ser = result.series
 
     def inlet(t):  # where a rising inlet was at time t (m); None: the fixed feed_height
@@ -79,7 +79,7 @@ def figures(result, out_dir: Path) -> list[Path]:
     cmap = plt.get_cmap("viridis")
     t_end = snaps[-1][0] if snaps else 1.0
     for t, st in snaps:
-        _, xc, h = heap.measure(st["particles/x"], st["particles/y"], t, s, length, stop, inlet(t))
+        _, xc, h = heap_measures.measure(st["particles/x"], st["particles/y"], t, s, length, stop, inlet(t))
         ax.plot(xc, h, color=cmap(t / t_end), lw=1)
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, t_end))
     fig.colorbar(sm, ax=ax, label="t (s)")
@@ -92,7 +92,7 @@ def figures(result, out_dir: Path) -> list[Path]:
     if snaps:
         t, st = snaps[-1]
         x, y, nu = st["particles/x"], st["particles/y"], st["particles/nu"]
-        slope, xc, h = heap.measure(x, y, t, s, length, stop, inlet(t))
+        slope, xc, h = heap_measures.measure(x, y, t, s, length, stop, inlet(t))
         fig, ax = plt.subplots(figsize=(7, 3.5))
         sc = ax.scatter(x, y, c=nu, s=2, cmap="cividis", vmin=float(s["nu_min"]) - 0.1, vmax=float(s["nu_max"]))
         fig.colorbar(sc, ax=ax, label="ν of the particles")
@@ -122,7 +122,7 @@ def figures(result, out_dir: Path) -> list[Path]:
     t_stop = stop if s["mode"] == "pour" else 0.0
     if s["mode"] == "pour":
         a1.axvline(t_stop, color="0.5", lw=0.8, label="feed stops")
-    tr = heap.rest_time(result, REST_SPEED)
+    tr = heap_measures.rest_time(result, REST_SPEED)
     if math.isfinite(tr):
         a1.axvline(tr, color="g", lw=1, label=f"at rest from {tr:.3g} s ({tr - t_stop:.3g} s after)")
     else:

@@ -19,7 +19,8 @@ import numpy as np
 
 from cases.settings import Setting
 from fluid import FluidModel
-from twophase.scene import Boundaries, Domain, FluidMaterial, Scene, TimeControl, Wall
+from twophase.scene import Boundaries, Domain, Scene, TimeControl, Wall
+from fluid.material import FluidMaterial
 
 NAME = "lid-driven-cavity"
 SUMMARY = "square cavity under a sliding lid, centre-line velocities against Ghia et al. (1982)"
@@ -68,7 +69,7 @@ def centre_lines(u: np.ndarray, v: np.ndarray, grid):
     return u_mid, v_mid
 
 
-def extra_series(model) -> dict:
+def extra_series(model, settings: dict) -> dict:
     U = model.boundaries.max_wall_speed(model.time)
     u_mid, v_mid = centre_lines(model.u, model.v, model.grid)
     return {"min_u_centre": float(u_mid.min() / U), "max_v_centre": float(v_mid.max() / U),

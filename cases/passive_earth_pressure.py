@@ -40,39 +40,29 @@ from pathlib import Path
 
 import numpy as np
 
-from cases.settings import SOLVER_SETTINGS, STRESS_MODEL_SETTINGS, SPACING_TOLERANCE, Setting
+from cases.settings import Setting, with_defaults
+from cases.solids_settings import G, MATERIAL_SETTINGS, STEP_SETTINGS, granular_material, solver_options
 from solids.model import SolidsModel
-from twophase.scene import Block, Boundaries, Domain, GranularMaterial, Scene, TimeControl, Wall
+from twophase.scene import Block, Boundaries, Domain, Scene, TimeControl, Wall
 
 NAME = "passive-earth-pressure"
 SUMMARY = "wall pushed into a 0.5 m sand bed: Kp against S/H (report section 3, Figs. 4-7)"
-G = 9.81
-L_REF = 1.0  # m, the length scale of C = c' rho_s g L (report)
 
 SETTINGS = (
-    *STRESS_MODEL_SETTINGS,
-    Setting("phi", 31.0, "deg", "angle of internal friction", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
+    *with_defaults(MATERIAL_SETTINGS, phi=31.0),
     Setting("wall_friction", 0.0, "deg", "friction angle delta between soil and the moving wall (0: smooth)", lo=0.0, hi=90.0, hi_open=True),
-    Setting("floor", "rough", "", "container floor: rough (no-slip; carries the force difference between the two "
-            "ends, as in the experiment) or smooth (free-slip; the bed then fails at the smooth far end)",
+    Setting("floor", "rough", "", "container floor: rough (no-slip, as in the experiment) or smooth (free-slip)",
             choices=("rough", "smooth")),
     Setting("dx", 0.04, "m", "grid spacing (report: 0.02)", lo=0.005, hi=0.1),
-    Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step; report: 1e-4)", lo=0.0),
-    Setting("cfl", 0.5, "", "CFL number of the adaptive step", lo=0.0, hi=1.0, lo_open=True),
     Setting("wall_speed", 0.05, "m/s", "speed of the wall into the soil (experiment: 2.7e-4)", lo=0.0, lo_open=True),
     Setting("end_displacement", 0.1, "", "run until S/H reaches this", lo=0.0, hi=0.5, lo_open=True),
     Setting("depth", 0.5, "m", "soil depth H", lo=0.05, hi=5.0),
     Setting("length", 2.0, "m", "container length", lo=0.1, hi=20.0),
     Setting("nu0", 0.53, "", "initial solids fraction", lo=0.0, hi=1.0, lo_open=True, hi_open=True),
-    Setting("density", 3000.0, "kg/m^3", "density rho_s of the solid material", lo=0.0, lo_open=True),
-    Setting("nu_min", 0.4, "", "solids fraction below which the soil carries no stress", lo=0.0, hi=1.0, hi_open=True),
-    Setting("nu_max", 0.64, "", "maximum packing", lo=0.0, hi=1.0, lo_open=True, hi_open=True),
-    Setting("initial_profile", "uniform", "", "initial nu: uniform nu0 (the report) or geostatic (p_c(nu) = the "
-            "at-rest pressure, K0 = 1 - sin phi: a looser bed, at rest from the start)",
-            choices=("uniform", "geostatic")),
-    Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
+    Setting("initial_profile", "uniform", "", "initial nu: uniform nu0 (the report) or geostatic (p_c(nu) = "
+            "the at-rest pressure, K0 = 1 - sin phi)", choices=("uniform", "geostatic")),
     Setting("outputs", 20, "", "number of outputs over the run", lo=1, hi=10000),
-    *SOLVER_SETTINGS,
+    *STEP_SETTINGS,
 )
 
 
@@ -87,16 +77,12 @@ def build(settings: dict):
     H, L, V, dx = s["depth"], s["length"], s["wall_speed"], s["dx"]
     height = dx * math.ceil((H * 1.3) / dx - 1e-9)
     length = dx * round(L / dx)
-    material = GranularMaterial(density=s["density"], phi_deg=s["phi"], stress_model=s["model"], n=s["n"],
-                                n_rule=s["n_rule"], nu_min=s["nu_min"], nu_max=s["nu_max"],
-                                C=s["c_prime"] * s["density"] * G * L_REF)
+    material = granular_material(s)
     wall = Wall(kind="friction" if s["wall_friction"] > 0 else "free-slip", friction_deg=s["wall_friction"])
     far_end = Wall(kind="free-slip", velocity=((0.0, -V, 0.0),))
     floor = (Wall("no-slip", velocity=((0.0, -V, 0.0),)) if s["floor"] == "rough" else Wall("free-slip"))
     end_time = s["end_displacement"] * H / V
-    profile = s["initial_profile"]
-    rows = (geostatic_rows(material, H, dx / s["particles_per_cell"], s["phi"]) if profile == "geostatic"
-            else [(0.0, H, s["nu0"])])
+    rows = initial_rows(s, material)
     blocks = tuple(Block(0.0, length, y0, y1, nu, (-V, 0.0)) for y0, y1, nu in rows)
     scene = Scene(name=NAME, phases=("solids",), domain=Domain(length, height, dx), gravity=(0.0, -G),
                   solids=material,
@@ -104,13 +90,17 @@ def build(settings: dict):
                   blocks=blocks,
                   particles_per_cell=s["particles_per_cell"],
                   time=TimeControl(end_time=end_time, dt=s["dt"], cfl=s["cfl"], output_interval=end_time / s["outputs"]))
-    model = SolidsModel(scene, penalty=s["penalty"], tol=s["tol"],
-                        spacing_tolerance=SPACING_TOLERANCE, velocity_memory=True,
-                        method=s["solver"])
-    model.case_depth = H
-    model.case_speed = V
-    model.case_gamma = effective_unit_weight(rows, s["density"], H)
+    model = SolidsModel(scene, **solver_options(s), velocity_memory=True)
     return scene, model
+
+
+def initial_rows(settings: dict, material) -> list:
+    """The bed's rows (y0, y1, nu) of the initial_profile setting: one uniform row at nu0, or the
+    geostatic rows a particle spacing high."""
+    s = settings
+    if s["initial_profile"] == "geostatic":
+        return geostatic_rows(material, s["depth"], s["dx"] / s["particles_per_cell"], s["phi"])
+    return [(0.0, s["depth"], s["nu0"])]
 
 
 def geostatic_rows(material, H, h, phi_deg):
@@ -144,11 +134,13 @@ def effective_unit_weight(rows, density, H):
     return 2.0 * integral / (H * H)
 
 
-def extra_series(model) -> dict:
-    H = model.case_depth
+def extra_series(model, settings: dict) -> dict:
+    s = settings
+    H = s["depth"]
+    gamma = effective_unit_weight(initial_rows(s, model.material), s["density"], H)
     fx, fy = model.wall_force["left"]
-    return {"S_over_H": model.case_speed * model.time / H,
-            "Kp": fx / (0.5 * model.case_gamma * H * H),
+    return {"S_over_H": s["wall_speed"] * model.time / H,
+            "Kp": fx / (0.5 * gamma * H * H),
             "Kp_overburden": fx / max(overburden_force(model), 1e-300),
             "wall_height": wall_soil_height(model),
             "wall_shear_ratio": (fy / fx) if fx > 0 else 0.0}

@@ -23,7 +23,8 @@ import numpy as np
 
 from cases.settings import Setting
 from fluid import FluidModel
-from twophase.scene import Boundaries, Domain, FluidMaterial, Scene, TimeControl, Wall
+from twophase.scene import Boundaries, Domain, Scene, TimeControl, Wall
+from fluid.material import FluidMaterial
 
 NAME = "poiseuille"
 SUMMARY = "plane Poiseuille channel flow from rest to the parabolic profile, centre speed G h^2/(8 mu)"
@@ -66,7 +67,7 @@ def centre_speed(model) -> float:
     return float(u[ny // 2] if ny % 2 else 0.5 * (u[ny // 2 - 1] + u[ny // 2]))
 
 
-def extra_series(model) -> dict:
+def extra_series(model, settings: dict) -> dict:
     g = model.grid
     rho, mu = model.material.density, model.material.viscosity
     G, h = model.gravity[0] * rho, g.length_y

@@ -1,7 +1,7 @@
 """The cases the command line knows, by name.
 
 A case is a module with NAME, SUMMARY, SETTINGS, build(settings) -> (Scene, Model) and optionally
-extra_series(model), plot(result, out_dir) and run(out=None, progress=True, **settings). Adding one
+extra_series(model, settings) -> dict of series, plot(result, out_dir) and run(out=None, progress=True, **settings). Adding one
 is one line in CASES below: ``"case-name": "cases.module_name"``. Modules are imported only when a
 case is used, so a case whose module is missing (not written yet, or an optional dependency absent)
 does not break the others.

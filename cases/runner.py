@@ -13,6 +13,7 @@ A config file holds only a ``[settings]`` table: a full scene is not an input of
 """
 from __future__ import annotations
 
+import functools
 import json
 from pathlib import Path
 from types import ModuleType
@@ -81,10 +82,15 @@ def run_case(module, settings: dict | None = None, out=None, progress: bool = Tr
     attrs = {"case": module.NAME, "settings_json": json.dumps(values)}
     attrs.update({f"settings.{k}": v for k, v in values.items()})
     writer = Output(out_dir / f"{module.NAME}.h5", attrs)
-    sim = Simulation(scene, model, writer=writer, progress=progress,
-                     extra_series=getattr(module, "extra_series", None))
+    sim = Simulation(scene, model, writer=writer, progress=progress, extra_series=case_series(module, values))
     result = sim.run()
     return _figures(module, result, out_dir, plot)
+
+
+def case_series(module, settings: dict):
+    """The case's extra series as the time loop calls them, f(model) -> dict, or None."""
+    series = getattr(module, "extra_series", None)
+    return None if series is None else functools.partial(series, settings=settings)
 
 
 def _restart(module, path: Path, out, progress, plot) -> Result:
@@ -96,8 +102,7 @@ def _restart(module, path: Path, out, progress, plot) -> Result:
     if scene != old.scene:
         raise InputError(f"case {module.NAME!r} now builds a different scene from the one in {path}; "
                          f"it cannot be continued exactly")
-    sim = Simulation.restart(path, model, progress=progress,
-                             extra_series=getattr(module, "extra_series", None))
+    sim = Simulation.restart(path, model, progress=progress, extra_series=case_series(module, values))
     result = sim.run()
     return _figures(module, result, Path(out) if out is not None else path.parent, plot)
 

@@ -1,14 +1,14 @@
 """Case settings: the named, typed, unit-carrying knobs a user turns with ``--set key=value``.
 
 Every case declares its settings as a tuple of :class:`Setting`. The same quantity has the same name
-in every case (``phi``, ``dx``, ``dt``, ``model``, ``n``, ``c_prime``, ``wall_friction``, ...).
+in every case (``phi``, ``dx``, ``dt``, ``model``, ``n``, ``c_prime``, ``wall_friction``, ...); the
+solids cases share theirs through :mod:`cases.solids_settings`.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
 from twophase.errors import InputError, check_range
-from twophase.scene import N_RULES, STRESS_MODELS
 
 
 @dataclass(frozen=True)
@@ -71,34 +71,9 @@ def resolve(settings: tuple, given: dict) -> dict:
     return values
 
 
-#: The frictional stress model's settings, the same in every solids case (names, units, defaults).
-STRESS_MODEL_SETTINGS = (
-    Setting("model", "srivastava-sundaresan", "", "frictional stress model", choices=STRESS_MODELS),
-    Setting("n", 5.0, "", "envelope exponent n of report eq. 6-7", lo=1.0, lo_open=True),
-    Setting("n_rule", "fixed", "", "one n, MFIX's switch (sqrt(3)/(2 sin phi) dilating, 1.03 compacting), or n "
-            "dilating and 1.03 compacting (mc-compaction)", choices=N_RULES),
-    Setting("c_prime", 0.5, "", "stiffness c' in C = c' rho_s g L, L = 1 m", lo=0.0, lo_open=True),
-)
-
-
 def with_defaults(settings: tuple, **defaults) -> tuple:
     """The settings with some defaults replaced (a case whose physics differs from the shared default)."""
     unknown = set(defaults) - {s.name for s in settings}
     if unknown:
         raise KeyError(f"no such settings: {sorted(unknown)}")
     return tuple(replace(s, default=defaults[s.name]) if s.name in defaults else s for s in settings)
-
-
-#: The momentum solver's settings, the same in every solids case (docs/solver-consistency.md: what
-#: the tolerance does to each case's result).
-SOLVER_SETTINGS = (
-    Setting("solver", "alg2", "", "momentum solver: alg2 (augmented Lagrangian) or newton (multipliers with a "
-            "semismooth Newton inner solve)", choices=("alg2", "newton")),
-    Setting("tol", 1e-4, "", "relative tolerance of the momentum solve", lo=0.0, hi=0.1, lo_open=True),
-    Setting("penalty", 10.0, "", "ALG2 penalty r in units of rho_s nu_max dx^2/dt", lo=0.0, lo_open=True),
-)
-
-#: Overlap (bulk-volume fill above 1) the particle spacing correction (solids/spacing.py) leaves alone.
-#: The correction is part of the method in every solids case: without it particles crowd past nu_max
-#: (docs/solids.md).
-SPACING_TOLERANCE = 0.02

@@ -23,7 +23,8 @@ import numpy as np
 
 from cases.settings import Setting
 from fluid import FluidModel
-from twophase.scene import Boundaries, Domain, FluidMaterial, Scene, TimeControl, Wall
+from twophase.scene import Boundaries, Domain, Scene, TimeControl, Wall
+from fluid.material import FluidMaterial
 
 NAME = "taylor-green"
 SUMMARY = "decaying Taylor-Green vortex on a periodic 2 pi box against its exact e^(-2 nu t) decay"
@@ -60,13 +61,12 @@ def build(settings: dict):
                                    output_interval=settings["output_interval"]))
     model = FluidModel.from_scene(scene)
     model.set_velocity(*exact_velocity(model.grid, U0, model.nu, 0.0), project_it=False)
-    model.initial_amplitude = U0
     return scene, model
 
 
-def extra_series(model) -> dict:
+def extra_series(model, settings: dict) -> dict:
     """Amplitude of the vortex mode against the exact decay, and the rms velocity error."""
-    U0 = model.initial_amplitude
+    U0 = settings["velocity"]
     eu, ev = exact_velocity(model.grid, 1.0, model.nu, 0.0)
     amplitude = float((np.sum(model.u * eu) + np.sum(model.v * ev)) / (np.sum(eu ** 2) + np.sum(ev ** 2)))
     exact = U0 * math.exp(-2.0 * model.nu * model.time)

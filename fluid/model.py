@@ -26,11 +26,12 @@ import numpy as np
 
 from twophase.grid import StaggeredGrid
 from twophase.model import NO_SOLVE, Field, SolverStatus
-from twophase.scene import FluidMaterial, Scene
+from twophase.scene import Scene
 
 from .advection import momentum_advection
 from .boundary import GHOSTS, FluidBoundaries
 from .diffusion import viscous_acceleration
+from .material import FluidMaterial
 from .operators import divergence_cell, vorticity_node
 from .pressure import PressureSolver
 from .projection import DIVERGENCE_TOL, project

@@ -26,7 +26,7 @@ not physics: a state with nu >= nu_max is still a blow-up, which the solver's ``
 1e25 (nu - nu_max)^10 beyond its EPS_max (calc_mu_s.f, FRICTION_PRINCETON branch).
 
 The scalar kernels are ``numba.njit`` functions and trust their arguments (valid ranges are checked
-once by :class:`twophase.scene.GranularMaterial`); :func:`critical_pressure_cells` evaluates a whole
+once by :class:`solids.material.GranularMaterial`); :func:`critical_pressure_cells` evaluates a whole
 field for a material.
 """
 from __future__ import annotations
@@ -103,7 +103,7 @@ def critical_packing(p, material):
 def critical_pressure_cells(nu, material):
     """p_c (Pa) and dp_c/dnu (Pa) of eq. 5 for every entry of the array ``nu``.
 
-    ``material`` is a :class:`twophase.scene.GranularMaterial` (nu_min, nu_max, C). Returns two new
+    ``material`` is a :class:`solids.material.GranularMaterial` (nu_min, nu_max, C). Returns two new
     float64 arrays of the shape of ``nu``.
     """
     nu = np.ascontiguousarray(nu, dtype=np.float64)

@@ -29,7 +29,7 @@ Variants, chosen by small integer codes so that the kernels stay compiled once:
   p/s, which makes it exactly zero (no tensile principal stress, in plane or out of plane).
 
 The scalar kernels trust their arguments; :func:`solids.stress_constants.stress_constants`
-validates a :class:`twophase.scene.GranularMaterial` once and turns it into the kernel arguments.
+validates a :class:`solids.material.GranularMaterial` once and turns it into the kernel arguments.
 """
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """The frictional model's constants as the compiled kernels take them: one validated object.
 
-A :class:`twophase.scene.GranularMaterial` names its model in words and degrees; the kernels take
+A :class:`solids.material.GranularMaterial` names its model in words and degrees; the kernels take
 sin(phi), exponents and small integer codes. :func:`stress_constants` makes that translation once
 and checks the one thing the material cannot check alone, the combination of its settings:
 

@@ -78,7 +78,7 @@ def frictional_stress_field(u, v, nu, dx, material, *, node_shear=None, out=None
     """The frictional stress (report eq. 3-7) in every cell of a MAC grid.
 
     u (nx+1, ny) and v (nx, ny+1): face velocities (m/s); nu (nx, ny): solids fraction; dx: cell
-    side (m); material: a :class:`twophase.scene.GranularMaterial`. ``node_shear`` optionally gives
+    side (m); material: a :class:`solids.material.GranularMaterial`. ``node_shear`` optionally gives
     the (nx+1, ny+1) node shear rate 1/2 (du/dy + dv/dx) (1/s), e.g. with the solver's wall
     conditions; by default :func:`solids.kinematics.node_shear_rate` computes it. ``out`` optionally
     gives a CellStress of preallocated C-contiguous float64 arrays to fill (no allocation per step).

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from cases import heap
+from cases import heap_measures
 from cases.runner import run_case
 
 # The coarsest grid on which the pour forms a heap that comes to rest: at dx = 0.04 m it measured
@@ -24,12 +25,12 @@ def pour(out, phi, outputs, **settings):
 
 def pours(tmp_path, phi, **settings):
     """The default pour at COARSE_DX once per ENSEMBLE_OUTPUTS: (final slopes in deg, how many came
-    to rest within 1 s of the feed stopping, heap.at_rest_within)."""
+    to rest within 1 s of the feed stopping, heap_measures.at_rest_within)."""
     slopes, at_rest = [], 0
     for k in ENSEMBLE_OUTPUTS:
         res = pour(tmp_path / str(k), phi, k, **settings)
         slopes.append(float(res.series["slope_angle"][-1]))
-        at_rest += heap.at_rest_within(res)
+        at_rest += heap_measures.at_rest_within(res)
     return slopes, at_rest
 
 

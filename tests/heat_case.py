@@ -25,7 +25,8 @@ import numpy as np
 
 from cases.settings import Setting
 from twophase.model import Field
-from twophase.scene import Domain, FluidMaterial, Scene, TimeControl
+from twophase.scene import Domain, Scene, TimeControl
+from fluid.material import FluidMaterial
 
 NAME = "heat-test"
 SUMMARY = "explicit heat diffusion of a sine mode against its analytic decay (test-only case)"
@@ -154,7 +155,7 @@ def build(settings: dict):
     return scene, model
 
 
-def extra_series(model: HeatModel) -> dict:
+def extra_series(model: HeatModel, settings: dict) -> dict:
     """The analytic amplitude A exp(-2 pi^2 kappa t / L^2) and the relative error against it."""
     exact = model.amplitude * math.exp(-2 * math.pi ** 2 * model.kappa * model.time / model.length ** 2)
     return {"analytic_amplitude": exact, "relative_error": abs(model.amplitude_now() - exact) / exact}

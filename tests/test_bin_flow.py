@@ -177,8 +177,9 @@ def test_an_open_floor_lets_everything_out_and_the_run_goes_on():
     """A floor of kind outflow is open over its whole width: the block falls out, the mass balance
     holds with nothing left inside, and stepping an empty domain is harmless."""
     import twophase as tp
+    from solids.material import GranularMaterial
     from solids.model import SolidsModel
-    mat = tp.GranularMaterial(density=3000, phi_deg=20, n=N_NT, C=0.5 * 3000 * 9.81)
+    mat = GranularMaterial(density=3000, phi_deg=20, n=N_NT, C=0.5 * 3000 * 9.81)
     scene = tp.Scene(name="open", solids=mat, domain=tp.Domain(0.2, 0.2, 0.05),
                      boundaries=tp.Boundaries(bottom=Wall("outflow")), blocks=(tp.Block(0, 0.2, 0, 0.1, 0.53),))
     m = SolidsModel(scene)

@@ -10,7 +10,7 @@ import math
 
 import pytest
 
-from chute_runs import flowing_layer
+from validation.chute_runs import flowing_layer
 
 
 @pytest.mark.parametrize("phi,beta", [(30.0, 28.0), (40.0, 36.0)])

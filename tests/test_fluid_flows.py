@@ -9,7 +9,8 @@ import cases.poiseuille as poiseuille
 import cases.taylor_green as taylor_green
 from cases.settings import resolve
 from fluid import FluidModel
-from twophase import Boundaries, FluidMaterial, StaggeredGrid, Wall
+from twophase import Boundaries, StaggeredGrid, Wall
+from fluid.material import FluidMaterial
 
 
 def run_to(model, end_time):
@@ -20,9 +21,10 @@ def run_to(model, end_time):
 
 def taylor_green_error(n, end_time=1.0):
     """rms velocity error over the exact amplitude after end_time, Re = 100."""
-    scene, model = taylor_green.build(resolve(taylor_green.SETTINGS, {"n_cells": n}))
+    values = resolve(taylor_green.SETTINGS, {"n_cells": n})
+    scene, model = taylor_green.build(values)
     run_to(model, end_time)
-    return taylor_green.extra_series(model)["velocity_error"], model
+    return taylor_green.extra_series(model, values)["velocity_error"], model
 
 
 def test_taylor_green_velocity_error_converges_at_second_order():
@@ -33,10 +35,11 @@ def test_taylor_green_velocity_error_converges_at_second_order():
 
 
 def test_taylor_green_decays_as_exp_minus_two_nu_t():
-    scene, model = taylor_green.build(resolve(taylor_green.SETTINGS, {"n_cells": 64}))
-    a0 = taylor_green.extra_series(model)["amplitude"]
+    values = resolve(taylor_green.SETTINGS, {"n_cells": 64})
+    scene, model = taylor_green.build(values)
+    a0 = taylor_green.extra_series(model, values)["amplitude"]
     run_to(model, 1.0)
-    a = taylor_green.extra_series(model)["amplitude"]
+    a = taylor_green.extra_series(model, values)["amplitude"]
     rate = -math.log(a / a0) / model.time
     assert rate == pytest.approx(2 * model.nu, rel=0.01)
     assert model.relative_divergence() < 1e-10
@@ -49,7 +52,7 @@ def test_poiseuille_centre_speed_is_g_h2_over_8_mu():
     run_to(model, values["end_time"])
     exact = values["pressure_gradient"] * values["height"] ** 2 / (8 * values["viscosity"])
     assert poiseuille.centre_speed(model) == pytest.approx(exact, rel=0.005)
-    assert poiseuille.extra_series(model)["profile_error"] < 0.005   # the whole parabola
+    assert poiseuille.extra_series(model, values)["profile_error"] < 0.005   # the whole parabola
     assert np.abs(model.v).max() < 1e-12 * exact                  # no cross flow
 
 
@@ -95,7 +98,7 @@ def test_lid_driven_cavity_matches_ghia_at_re_100():
     values = resolve(cavity.SETTINGS, {"n_cells": 24, "reynolds": 100.0})
     scene, model = cavity.build(values)
     run_to(model, 8.0)
-    s = cavity.extra_series(model)
+    s = cavity.extra_series(model, values)
     assert s["min_u_centre"] == pytest.approx(-0.21090, rel=0.05)   # Ghia et al. 1982, Table I
     assert s["max_v_centre"] == pytest.approx(0.17527, rel=0.05)    # Table II
     assert s["min_v_centre"] == pytest.approx(-0.24533, rel=0.05)

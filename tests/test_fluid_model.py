@@ -11,7 +11,8 @@ import pytest
 import cases.lid_driven_cavity as cavity
 from cases.settings import resolve
 from fluid import FluidBoundaries, FluidModel
-from twophase import Boundaries, FluidMaterial, InputError, Model, StaggeredGrid, Wall
+from twophase import Boundaries, InputError, Model, StaggeredGrid, Wall
+from fluid.material import FluidMaterial
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -18,7 +18,8 @@ from solids.model import SolidsModel
 from solids.stress_constants import stress_constants
 from solids.stress_field import frictional_stress_field
 from twophase.errors import InputError
-from twophase.scene import Block, Domain, GranularMaterial, Scene, TimeControl
+from twophase.scene import Block, Domain, Scene, TimeControl
+from solids.material import GranularMaterial
 
 SIN30 = 0.5
 N_SS = never_tensile_n(SIN30)            # sqrt(3)/(2 sin phi) = 1.732

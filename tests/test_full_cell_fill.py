@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import twophase as tp
+from solids.material import GranularMaterial
 from cases import heap
 from solids.model import MIN_FULL_CELL_FILL, SolidsModel
 from twophase.errors import InputError
@@ -18,7 +19,7 @@ from twophase.errors import InputError
 from heap_runs import pour
 
 RHO = 3000.0
-MAT = tp.GranularMaterial(density=RHO, phi_deg=30, n=5, nu_min=0.4, nu_max=0.64, C=0.5 * RHO * 9.81)
+MAT = GranularMaterial(density=RHO, phi_deg=30, n=5, nu_min=0.4, nu_max=0.64, C=0.5 * RHO * 9.81)
 
 
 def layer(full_cell_fill, depth_cells=0.7):

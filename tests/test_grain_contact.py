@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 
 import twophase as tp
+from solids.material import GranularMaterial
 from cases import heap
+from cases import heap_measures
 from solids.model import SolidsModel
 from solids.particles import Particles
 from solids.transfers import fill_ghosts, grid_to_loaded_particles, grid_to_particles, loaded_face_masks
@@ -18,7 +20,7 @@ from solids.walls import SIDES, rest_on_no_slip
 from heap_runs import pour
 
 RHO = 3000.0
-MAT = tp.GranularMaterial(density=RHO, phi_deg=30, n=5, nu_min=0.4, nu_max=0.64, C=0.5 * RHO * 9.81)
+MAT = GranularMaterial(density=RHO, phi_deg=30, n=5, nu_min=0.4, nu_max=0.64, C=0.5 * RHO * 9.81)
 
 
 def _particles(x, y, v, cv):
@@ -106,7 +108,7 @@ def test_with_loaded_transfer_a_gentle_phi_30_pour_stands_at_phi_and_rests_where
     pours per phi the rule brought phi = 20 and 30 to rest in the band in 9 of 9 each."""
     common = dict(heap.GENTLE_POUR, dx=0.0125, loaded_edge=True)
     with_rule = pour(tmp_path / "with", 30.0, 70, loaded_transfer=True, **common)
-    assert heap.at_rest_within(with_rule)
+    assert heap_measures.at_rest_within(with_rule)
     assert abs(with_rule.series["slope_angle"][-1] - 30.0) <= 3.0
     without = pour(tmp_path / "without", 30.0, 70, **common)
     assert without.series["max_speed"][-1] > 1e-3

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from cases import heap
+from cases import heap_measures
 from cases.heap_surface import slope_angle, surface_profile
 from cases.runner import run_case
 from cases.settings import resolve
@@ -172,14 +173,14 @@ def test_pour_run_file_keeps_mass_inside_equal_to_fed_mass(pour20):
 
 def test_pour_heap_settles_after_the_feed_stops(pour20):
     """The issue's rest criterion: within one second of the feed stopping nothing moves faster than
-    1e-3 m/s, and it stays so to the end of the run (heap.rest_time). Measured: 2.4e-4 m/s at the
+    1e-3 m/s, and it stays so to the end of the run (heap_measures.rest_time). Measured: 2.4e-4 m/s at the
     end, at rest 0.80 s after the feed stops. The same pour at phi = 30 is not at rest (2.1e-2 m/s):
     see test_mean_slope_of_six_pours_is_within_3_deg_of_phi for how often each phi comes to rest."""
     s = pour20.series
     t_feed = float(pour20.settings["feed_time"])
     assert s["time"][-1] == pytest.approx(t_feed + 1.0)
     assert s["max_speed"][s["time"] < t_feed].max() > 0.3  # it did flow
-    assert heap.rest_time(pour20) <= t_feed + 1.0
+    assert heap_measures.rest_time(pour20) <= t_feed + 1.0
     assert s["max_speed"][-1] < 1e-3
 
 

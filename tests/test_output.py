@@ -8,7 +8,8 @@ from runfile_checks import CLI, assert_xdmf_consistent, heat, kill_after_outputs
 from twophase.model import Field
 from twophase.output import Output
 from twophase.results import Result
-from twophase.scene import Domain, FluidMaterial, Scene, TimeControl
+from twophase.scene import Domain, Scene, TimeControl
+from fluid.material import FluidMaterial
 from twophase.simulation import Simulation
 
 

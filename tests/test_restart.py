@@ -6,7 +6,7 @@ import shutil
 import pytest
 
 import heat_case
-from cases.runner import run_case
+from cases.runner import case_series, run_case
 from runfile_checks import CLI, assert_xdmf_consistent, compare_runs, heat, kill_after_outputs
 from twophase.errors import InputError
 from twophase.results import Result
@@ -20,12 +20,12 @@ NOISY = dict(n=8, end_time=2.0, output_interval=0.25, checkpoint_interval=0.5, n
 def test_restart_from_a_checkpoint_is_bit_for_bit(tmp_path, checkpoint):
     scene, model, _ = heat(**NOISY)
     full = Simulation(scene, model, tmp_path / "full.h5", progress=False,
-                      extra_series=heat_case.extra_series).run()
+                      extra_series=case_series(heat_case, {})).run()
     assert full.checkpoint_times == [0.5, 1.0, 1.5, 2.0]
     shutil.copy(full.path, tmp_path / "again.h5")
     _, fresh, _ = heat(**NOISY)  # a new model in its initial state
     sim = Simulation.restart(tmp_path / "again.h5", fresh, checkpoint=checkpoint, progress=False,
-                             extra_series=heat_case.extra_series)
+                             extra_series=case_series(heat_case, {}))
     assert fresh.time == full.checkpoint_times[checkpoint]
     again = sim.run()
     compare_runs(full, again)

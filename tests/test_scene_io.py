@@ -9,8 +9,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from twophase.errors import InputError
-from twophase.scene import (Block, Boundaries, Domain, FluidMaterial, GranularMaterial, Scene,
-                            TimeControl, Wall)
+from twophase.scene import Block, Boundaries, Domain, Scene, TimeControl, Wall
+from solids.material import GranularMaterial
+from fluid.material import FluidMaterial
 from twophase.scene_io import (dict_to_toml, dump_scene_toml, flatten, from_dict, load_scene,
                                parse_toml, scene_from_dict, scene_from_toml, scene_to_dict, to_dict)
 

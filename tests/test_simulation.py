@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import heat_case
-from cases.runner import run_case
+from cases.runner import case_series, run_case
 from runfile_checks import assert_xdmf_consistent, heat
 from twophase.errors import BlowUpError
 from twophase.model import NO_SOLVE
@@ -18,7 +18,7 @@ from twophase.simulation import Simulation
 def test_heat_mode_decays_as_the_analytic_solution(tmp_path):
     scene, model, _ = heat(n=32, end_time=2.0, output_interval=0.5)
     r = Simulation(scene, model, tmp_path / "h.h5", progress=False,
-                   extra_series=heat_case.extra_series).run()
+                   extra_series=case_series(heat_case, {})).run()
     kappa, L = 0.01, 1.0
     exact = np.exp(-2 * math.pi ** 2 * kappa * r.times / L ** 2)
     assert np.allclose(r.series["analytic_amplitude"], exact, rtol=1e-14)
@@ -31,7 +31,7 @@ def test_heat_mode_decays_as_the_analytic_solution(tmp_path):
 def heat_relative_error(tmp_path, n):
     scene, model, _ = heat(n=n, end_time=2.0, output_interval=0.5)
     r = Simulation(scene, model, tmp_path / f"h{n}.h5", progress=False,
-                   extra_series=heat_case.extra_series).run()
+                   extra_series=case_series(heat_case, {})).run()
     return r.series["relative_error"][-1]
 
 

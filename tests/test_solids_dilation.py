@@ -17,12 +17,13 @@ import numpy as np
 import pytest
 
 import twophase as tp
+from solids.material import GranularMaterial
 from solids.continuity import compacted_fraction
 from solids.critical_pressure import critical_packing, critical_pressure
 from solids.model import SolidsModel
 
 RHO, G = 3000.0, 9.81
-MAT = tp.GranularMaterial(density=RHO, phi_deg=30, n=5, nu_min=0.4, nu_max=0.64, C=0.5 * RHO * G)
+MAT = GranularMaterial(density=RHO, phi_deg=30, n=5, nu_min=0.4, nu_max=0.64, C=0.5 * RHO * G)
 
 
 def test_critical_packing_inverts_eq_5():

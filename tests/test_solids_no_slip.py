@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import twophase as tp
+from solids.material import GranularMaterial
 from solids.model import SolidsModel
 
 RHO, G, G_X = 3000.0, 9.81, 4.905
@@ -18,7 +19,7 @@ DX = 0.04
 
 
 def loose_layer(floor, hold=True):  # the rule is opt-in (SolidsModel(hold_at_no_slip=True))
-    mat = tp.GranularMaterial(density=RHO, phi_deg=30, n=5, nu_min=0.4, nu_max=0.64, C=0.5 * RHO * G)
+    mat = GranularMaterial(density=RHO, phi_deg=30, n=5, nu_min=0.4, nu_max=0.64, C=0.5 * RHO * G)
     scene = tp.Scene(solids=mat, domain=tp.Domain(1.2, 0.2, DX), gravity=(G_X, 0.0),
                      blocks=(tp.Block(0.2, 0.6, 0.0, DX, 0.3),),
                      boundaries=tp.Boundaries(bottom=tp.Wall(floor)), time=tp.TimeControl(end_time=1))

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import twophase as tp
+from solids.material import GranularMaterial
 from solids.model import SolidsModel
 from twophase.errors import InputError
 
@@ -15,7 +16,7 @@ RHO, G = 3000.0, 9.81
 def material(**kw):
     base = dict(density=RHO, phi_deg=31, n=5, nu_min=0.4, nu_max=0.64, C=0.5 * RHO * G)
     base.update(kw)
-    return tp.GranularMaterial(**base)
+    return GranularMaterial(**base)
 
 
 def layer_scene(model):

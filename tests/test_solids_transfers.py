@@ -4,6 +4,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import twophase as tp
+from solids.material import GranularMaterial
 from solids.model import SolidsModel
 from solids.particles import seed_block
 from solids.transfers import PAD, fill_ghosts, grid_to_particles, particles_to_grid
@@ -103,7 +104,7 @@ def test_cell_fraction_of_a_seeded_block_is_its_nu_in_the_interior_and_at_walls(
     the full width, touching both side walls): every cell not on the block's free edges has the
     block's nu, including the cells next to the floor, the walls and in the corners (folding)."""
     nu0 = 0.53
-    mat = tp.GranularMaterial(density=RHO, phi_deg=30, n=5, nu_min=0.4, nu_max=0.64, C=1e4)
+    mat = GranularMaterial(density=RHO, phi_deg=30, n=5, nu_min=0.4, nu_max=0.64, C=1e4)
     for block, full_x in ((tp.Block(0.0, 0.6, 0.0, 0.5, nu0), 6), (tp.Block(0.0, NX * DX, 0.0, 0.4, nu0), NX)):
         sc = tp.Scene(solids=mat, domain=tp.Domain(NX * DX, NY * DX, DX), blocks=(block,),
                       particles_per_cell=per_side)

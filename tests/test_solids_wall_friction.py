@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import twophase as tp
+from solids.material import GranularMaterial
 from solids.model import SolidsModel
 
 RHO, G = 3000.0, 9.81
@@ -16,7 +17,7 @@ DELTA = 20.0
 
 def block_on_incline(theta_deg):
     t = math.radians(theta_deg)
-    mat = tp.GranularMaterial(density=RHO, phi_deg=40, n=5, nu_min=0.4, nu_max=0.64, C=0.5 * RHO * G)
+    mat = GranularMaterial(density=RHO, phi_deg=40, n=5, nu_min=0.4, nu_max=0.64, C=0.5 * RHO * G)
     scene = tp.Scene(solids=mat, domain=tp.Domain(1.2, 0.2, 0.04), gravity=(G * math.sin(t), -G * math.cos(t)),
                      blocks=(tp.Block(0.2, 0.44, 0.0, 0.12, 0.55),),
                      boundaries=tp.Boundaries(bottom=tp.Wall("friction", friction_deg=DELTA)),
@@ -62,7 +63,7 @@ def test_a_moved_friction_wall_acts_on_the_cells_in_front_of_it():
     import twophase as tp
     from solids.walls import friction_faces, prescribed_faces, wall_velocities
 
-    scene = tp.Scene(name="piston", solids=tp.GranularMaterial(), domain=tp.Domain(1.0, 0.5, 0.1),
+    scene = tp.Scene(name="piston", solids=GranularMaterial(), domain=tp.Domain(1.0, 0.5, 0.1),
                      boundaries=tp.Boundaries(left=tp.Wall("friction", friction_deg=20.0),
                                               bottom=tp.Wall("friction", friction_deg=20.0)),
                      blocks=(tp.Block(0, 1, 0, 0.3, 0.55),))

@@ -14,7 +14,7 @@ from solids.frictional_stress import (CRITICAL_STATE, N_FIXED, N_MC_COMPACTION, 
                                       frictional_stress)
 from solids.stress_constants import stress_constants
 from solids.yield_set import MODEL_CRITICAL, MODEL_SS, project_principal, project_stress
-from twophase.scene import GranularMaterial
+from solids.material import GranularMaterial
 
 SIN_PHI = 0.5                                # phi = 30 deg
 N_NEVER_TENSILE = math.sqrt(3.0) / (2.0 * SIN_PHI)

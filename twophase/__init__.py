@@ -15,9 +15,8 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 from .errors import BlowUpError, InputError, TwophaseError  # noqa: E402
 from .grid import StaggeredGrid
 from .model import Field, Model
-from .scene import (Block, Boundaries, Domain, FluidMaterial, GranularMaterial, Scene, TimeControl,
-                    Wall)
+from .scene import Block, Boundaries, Domain, Scene, TimeControl, Wall, register_material
 
 __version__ = "0.1.0"
 __all__ = ["BlowUpError", "InputError", "TwophaseError", "StaggeredGrid", "Field", "Model", "Block",
-           "Boundaries", "Domain", "FluidMaterial", "GranularMaterial", "Scene", "TimeControl", "Wall"]
+           "Boundaries", "Domain", "Scene", "TimeControl", "Wall", "register_material"]

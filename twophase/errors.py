@@ -50,3 +50,10 @@ def describe_range(name, lo=None, hi=None, lo_open=False, hi_open=False, unit=""
         parts.append(" finite")
     text = "".join(parts)
     return f"{text} ({unit})" if unit else text
+
+
+def check_choice(name: str, value, options) -> str:
+    """Return ``value`` if it is one of ``options``, else raise InputError listing them."""
+    if value not in options:
+        raise InputError(f"{name} = {value!r} is not valid: choose one of {', '.join(options)}")
+    return value

@@ -11,20 +11,35 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from .errors import InputError, check_range
+from .errors import InputError, check_choice, check_range
 from .grid import StaggeredGrid
 
 PHASES = ("solids", "fluid")
-STRESS_MODELS = ("srivastava-sundaresan", "critical-state")
-N_RULES = ("fixed", "mfix", "mc-compaction")
+#: Where a package registers the material class of its phase (pyproject.toml's entry points).
+MATERIAL_ENTRY_POINTS = "twophase.materials"
+_MATERIALS: dict[str, type] = {}
 WALL_KINDS = ("free-slip", "no-slip", "friction", "inflow", "outflow", "periodic")
 SIDES = ("left", "right", "bottom", "top")
 
 
-def _choice(name, value, options):
-    if value not in options:
-        raise InputError(f"{name} = {value!r} is not valid: choose one of {', '.join(options)}")
-    return value
+def register_material(phase: str, cls: type) -> None:
+    """Name the dataclass that describes the material of ``phase``; the physics package of that
+    phase does so when it is imported."""
+    _MATERIALS[check_choice("phase", phase, PHASES)] = cls
+
+
+def material_class(phase: str) -> type:
+    """The material class registered for ``phase``, looked up among the installed packages' entry
+    points when no imported package has registered one."""
+    if phase not in _MATERIALS:
+        from importlib.metadata import entry_points
+        for point in entry_points(group=MATERIAL_ENTRY_POINTS):
+            if point.name == phase:
+                register_material(phase, point.load())
+    if phase not in _MATERIALS:
+        raise InputError(f"no material class is registered for the {phase} phase: install (pip install -e .) "
+                         f"or import the package that provides it")
+    return _MATERIALS[phase]
 
 
 @dataclass(frozen=True)
@@ -50,68 +65,6 @@ class Domain:
 
 
 @dataclass(frozen=True)
-class GranularMaterial:
-    """A bulk granular solid obeying the frictional stress model (equations.md section 3).
-
-    density      rho_s, the density of the solid material itself (kg/m^3), not the bulk density
-    phi_deg      angle of internal friction phi (degrees), 0 < phi < 90
-    stress_model "srivastava-sundaresan" (report eq. 5-7) or "critical-state" (Schaeffer: p = p_c)
-    n            the envelope-shape exponent of eq. 6-7, n > 1 (used with n_rule = "fixed", and on
-                 the dilation branch with n_rule = "mc-compaction")
-    n_rule       "fixed": one n throughout (the report); "mfix": n = sqrt(3)/(2 sin phi) where the
-                 material dilates and 1.03 where it compacts (MFIX FRICTION_PRINCETON);
-                 "mc-compaction": n where it dilates and 1.03 where it compacts (the report's n with
-                 Srivastava & Sundaresan's compaction exponent: the cap stays near Mohr-Coulomb's)
-    nu_min       solids fraction below which the material carries no stress
-    nu_max       maximum packing, where p_c diverges; 0 <= nu_min < nu_max < 1
-    C            critical-pressure scale of eq. 5 (Pa), C = c' rho_s g L in the report; C >= 0
-    delta_min    floor of the strain-rate norm Delta (1/s) where a formula needs one, > 0
-    tension_cutoff  cap A so that no principal stress is tensile (report section 2.1)
-    """
-
-    density: float = 2650.0
-    phi_deg: float = 30.0
-    stress_model: str = "srivastava-sundaresan"
-    n: float = 5.0
-    n_rule: str = "fixed"
-    nu_min: float = 0.4
-    nu_max: float = 0.64
-    C: float = 1.0e4
-    delta_min: float = 1.0e-6
-    tension_cutoff: bool = True
-
-    def __post_init__(self):
-        check_range("solids.density", self.density, 0, None, lo_open=True, unit="kg/m^3")
-        check_range("solids.phi_deg", self.phi_deg, 0, 90, lo_open=True, hi_open=True, unit="deg")
-        _choice("solids.stress_model", self.stress_model, STRESS_MODELS)
-        check_range("solids.n", self.n, 1, None, lo_open=True)
-        _choice("solids.n_rule", self.n_rule, N_RULES)
-        check_range("solids.nu_min", self.nu_min, 0, 1, hi_open=True)
-        check_range("solids.nu_max", self.nu_max, self.nu_min, 1, lo_open=True, hi_open=True)
-        check_range("solids.C", self.C, 0, None, unit="Pa")
-        check_range("solids.delta_min", self.delta_min, 0, None, lo_open=True, unit="1/s")
-        if not isinstance(self.tension_cutoff, bool):
-            raise InputError(f"solids.tension_cutoff must be true or false, got {self.tension_cutoff!r}")
-
-    @property
-    def phi(self) -> float:
-        """Friction angle in radians."""
-        return math.radians(self.phi_deg)
-
-
-@dataclass(frozen=True)
-class FluidMaterial:
-    """A Newtonian liquid: density (kg/m^3) and dynamic viscosity (Pa s)."""
-
-    density: float = 1000.0
-    viscosity: float = 1.0e-3
-
-    def __post_init__(self):
-        check_range("fluid.density", self.density, 0, None, lo_open=True, unit="kg/m^3")
-        check_range("fluid.viscosity", self.viscosity, 0, None, unit="Pa s")
-
-
-@dataclass(frozen=True)
 class Wall:
     """One side of the domain.
 
@@ -131,7 +84,7 @@ class Wall:
     apertures: tuple = ()
 
     def __post_init__(self):
-        _choice("wall.kind", self.kind, WALL_KINDS)
+        check_choice("wall.kind", self.kind, WALL_KINDS)
         check_range("wall.friction_deg", self.friction_deg, 0, 90, hi_open=True, unit="deg")
         rows = tuple(tuple(float(v) for v in row) for row in self.velocity)
         if any(len(r) != 3 for r in rows):
@@ -174,7 +127,7 @@ class Boundaries:
                 raise InputError(f"boundaries.{a} and boundaries.{b} must both be periodic or neither")
 
     def side(self, name: str) -> Wall:
-        return getattr(self, _choice("side", name, SIDES))
+        return getattr(self, check_choice("side", name, SIDES))
 
 
 @dataclass(frozen=True)
@@ -227,7 +180,8 @@ class Scene:
 
     phases              the phases to build, a subset of ("solids", "fluid")
     gravity             (g_x, g_y) in m/s^2
-    solids, fluid       the materials of the phases named (None for a phase not present)
+    solids, fluid       the materials of the phases named (None for a phase not present), each of the
+                        class its phase's package registers (register_material)
     blocks              initial solids regions
     particles_per_cell  solids particles seeded per cell side (k gives k x k per cell)
     """
@@ -236,8 +190,8 @@ class Scene:
     phases: tuple = ("solids",)
     domain: Domain = field(default_factory=Domain)
     gravity: tuple = (0.0, -9.81)
-    solids: GranularMaterial | None = None
-    fluid: FluidMaterial | None = None
+    solids: object | None = None
+    fluid: object | None = None
     boundaries: Boundaries = field(default_factory=Boundaries)
     blocks: tuple[Block, ...] = ()
     particles_per_cell: int = 2
@@ -248,7 +202,7 @@ class Scene:
         if not phases:
             raise InputError(f"phases must name at least one of {', '.join(PHASES)}")
         for p in phases:
-            _choice("phases", p, PHASES)
+            check_choice("phases", p, PHASES)
         if len(set(phases)) != len(phases):
             raise InputError(f"phases lists a phase twice: {phases}")
         object.__setattr__(self, "phases", phases)
@@ -256,10 +210,12 @@ class Scene:
         if len(g) != 2 or not all(math.isfinite(v) for v in g):
             raise InputError(f"gravity must be (g_x, g_y) in m/s^2, got {self.gravity!r}")
         object.__setattr__(self, "gravity", g)
-        if "solids" in phases and self.solids is None:
-            raise InputError("phases names solids but the scene has no [solids] material")
-        if "fluid" in phases and self.fluid is None:
-            raise InputError("phases names fluid but the scene has no [fluid] material")
+        for p in PHASES:
+            material = getattr(self, p)
+            if p in phases and material is None:
+                raise InputError(f"phases names {p} but the scene has no [{p}] material")
+            if material is not None and not isinstance(material, material_class(p)):
+                raise InputError(f"the {p} material must be a {material_class(p).__name__}, got {material!r}")
         object.__setattr__(self, "blocks", tuple(self.blocks))
         if int(self.particles_per_cell) != self.particles_per_cell or not 1 <= self.particles_per_cell <= 6:
             raise InputError(f"particles_per_cell = {self.particles_per_cell!r} is out of range: valid 1..6 (per cell side)")

@@ -44,7 +44,7 @@ import typing
 from pathlib import Path
 
 from .errors import InputError
-from .scene import Scene
+from .scene import PHASES, Scene, material_class
 
 try:  # Python >= 3.11
     import tomllib as _toml
@@ -96,7 +96,7 @@ def from_dict(cls, data, where: str = ""):
     if unknown:
         table = f"[{where}]" if where else "the top level"
         raise InputError(f"unknown key {_join(where, unknown[0])!r}; valid keys in {table}: {', '.join(names)}")
-    kwargs = {k: _convert(hints[k], v, _join(where, k)) for k, v in data.items()}
+    kwargs = {k: _convert(_field_type(cls, k, hints), v, _join(where, k)) for k, v in data.items()}
     try:
         return cls(**kwargs)
     except InputError as err:
@@ -104,6 +104,14 @@ def from_dict(cls, data, where: str = ""):
         if where and not msg.startswith(where.split("[")[0]):
             msg = f"{where}: {msg}"
         raise InputError(msg) from None
+
+
+def _field_type(cls, name: str, hints: dict):
+    """The type a field's value is read as: its hint, or for a scene's phase material the class
+    that phase's package registers (the kernel does not know it)."""
+    if cls is Scene and name in PHASES:
+        return material_class(name)
+    return hints[name]
 
 
 def scene_from_dict(data: dict) -> Scene:

@@ -75,11 +75,12 @@ def throughput(n, steps):
 def convergence():
     errors = []
     for n in (32, 64, 128):
-        scene, model = taylor_green.build(resolve(taylor_green.SETTINGS, {"n_cells": n}))
+        values = resolve(taylor_green.SETTINGS, {"n_cells": n})
+        scene, model = taylor_green.build(values)
         start = time.perf_counter()
         while model.time < 1.0 - 1e-12:
             model.advance(min(model.stable_dt(), 1.0 - model.time))
-        errors.append(taylor_green.extra_series(model)["velocity_error"])
+        errors.append(taylor_green.extra_series(model, values)["velocity_error"])
         order = "" if len(errors) < 2 else f", order {math.log2(errors[-2] / errors[-1]):.2f}"
         print(f"taylor-green {n}^2, Re 100, t = 1 s: {model.steps} steps, rms velocity error "
               f"{errors[-1]:.3e}{order} ({time.perf_counter() - start:.1f} s)")

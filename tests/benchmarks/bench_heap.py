@@ -14,7 +14,7 @@ import twophase  # noqa: F401  (first, before numpy: its one-thread OpenBLAS def
 import numpy as np
 
 from cases import heap
-from cases.runner import resolve_settings
+from cases.runner import case_series, resolve_settings
 from twophase.simulation import Simulation
 
 
@@ -35,7 +35,7 @@ def main():
 
     model.advance = counted
     t0 = time.perf_counter()
-    res = Simulation(scene, model, writer=f"{a.out}/heap.h5", progress=False, extra_series=heap.extra_series).run()
+    res = Simulation(scene, model, writer=f"{a.out}/heap.h5", progress=False, extra_series=case_series(heap, s)).run()
     wall = time.perf_counter() - t0
     ser = res.series
     print(f"pour, dx = {a.dx} m, phi = {a.phi} deg, {scene.grid().nx} x {scene.grid().ny} cells, "

@@ -15,6 +15,7 @@ import time
 from collections import defaultdict
 
 import twophase as tp  # first, before numpy: its one-thread OpenBLAS default
+from solids.material import GranularMaterial
 import solids.model as sm
 import solids.momentum_solve as ms
 
@@ -78,7 +79,7 @@ ms.PlasticMomentumSolver.solve = _timed_solve
 
 def scene(dx):
     rho, g = 3000.0, 9.81
-    mat = tp.GranularMaterial(density=rho, phi_deg=31, n=5, nu_min=0.4, nu_max=0.64, C=0.5 * rho * g * 1.0)
+    mat = GranularMaterial(density=rho, phi_deg=31, n=5, nu_min=0.4, nu_max=0.64, C=0.5 * rho * g * 1.0)
     walls = tp.Boundaries(left=tp.Wall(kind="free-slip", velocity=((0.0, 0.05, 0.0),)))
     return tp.Scene(solids=mat, domain=tp.Domain(2.0, 0.6, dx), boundaries=walls,
                     blocks=(tp.Block(0.0, 2.0, 0.0, 0.5, 0.53),), time=tp.TimeControl(end_time=10))

@@ -87,7 +87,7 @@ def first_call_seconds():
     """Import + first call on a tiny grid (compiles, or loads the numba cache)."""
     t = time.perf_counter()
     from solids.stress_field import frictional_stress_field
-    from twophase.scene import GranularMaterial
+    from solids.material import GranularMaterial
     u, v, nu, dx = make_state(4, 3)
     frictional_stress_field(u, v, nu, dx, GranularMaterial())
     return time.perf_counter() - t
@@ -111,7 +111,7 @@ def main(argv=None):
     import numba
 
     from solids.stress_field import CellStress, frictional_stress_field
-    from twophase.scene import GranularMaterial
+    from solids.material import GranularMaterial
 
     m = GranularMaterial(phi_deg=31.0, n=5.0, C=0.5 * 3000 * 9.81, tension_cutoff=True, delta_min=1e-6)
     u, v, nu, dx = make_state(args.nx, args.ny)

@@ -24,7 +24,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import sys
 import time
 from pathlib import Path
 
@@ -34,7 +33,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from chute_runs import flowing_layer, predicted_acceleration  # noqa: E402
 from cases.figure_files import save_figure  # noqa: E402
 from solids.envelope import critical_state_flow_angle  # noqa: E402

@@ -7,7 +7,7 @@ Restarts the run's model from its last checkpoint (the settings stored in the fi
 
 - a map of the left half of the heap, one character per cell: ``.`` stress-free at rest, ``~``
   stress-free moving, ``o`` carrying stress at rest, ``X`` carrying stress moving (the fastest of
-  the cell's particles against heap.REST_SPEED), beside the digit of p/p_c (0 for 0-0.2, ...,
+  the cell's particles against heap_measures.REST_SPEED), beside the digit of p/p_c (0 for 0-0.2, ...,
   9 for 1.8 and over; ``-`` stress-free): p/p_c > 1 is the compaction side, where eq. 7 is weaker
   than Mohr–Coulomb;
 - the fastest particles: position, velocity, nu_p, and whether their cell carries stress.
@@ -24,6 +24,7 @@ import twophase  # noqa: F401  (first, before numpy: its one-thread OpenBLAS def
 import numpy as np
 
 from cases import heap
+from cases import heap_measures
 from cases.runner import resolve_settings
 from solids.critical_pressure import critical_pressure_cells
 from twophase.results import Result
@@ -50,7 +51,7 @@ def cell_map(model):
     ic, jc = g.cell_of(P.x, P.y)
     speed = np.zeros((g.nx, g.ny))
     np.maximum.at(speed, (ic, jc), np.hypot(P.u, P.v))
-    moving = speed >= heap.REST_SPEED
+    moving = speed >= heap_measures.REST_SPEED
     occupied = model.mass_fraction > 1e-3
     cols = np.flatnonzero(occupied.any(axis=1))
     rows = np.flatnonzero(occupied.any(axis=0))
@@ -86,9 +87,9 @@ def main(argv=None):
     print("\n".join(cell_map(model)))
     speed = np.hypot(P.u, P.v)
     order = np.argsort(-speed)[:a.movers]
-    moving = speed >= heap.REST_SPEED
+    moving = speed >= heap_measures.REST_SPEED
     n_st = int(np.sum(moving & stressed)) if stressed is not None else -1
-    print(f"checkpoint: {P.count} particles, {int(moving.sum())} at or above {heap.REST_SPEED} m/s "
+    print(f"checkpoint: {P.count} particles, {int(moving.sum())} at or above {heap_measures.REST_SPEED} m/s "
           f"({n_st} of them in stress-carrying cells); the fastest:")
     for k in order:
         st = "?" if stressed is None else int(stressed[k])

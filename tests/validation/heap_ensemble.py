@@ -34,18 +34,19 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from cases import heap  # noqa: E402
+from cases import heap_measures  # noqa: E402
 from cases.heap_figures import slope_against_phi_axes  # noqa: E402
 from cases.runner import run_case  # noqa: E402
 from cases.figure_files import save_figure  # noqa: E402
 from solids.envelope import critical_state_flow_angle  # noqa: E402
 
 BAND = 3.0  # deg
-REST_SPEED, REST_WITHIN = heap.REST_SPEED, 1.0  # m/s, s after the feed stops
+REST_SPEED, REST_WITHIN = heap_measures.REST_SPEED, 1.0  # m/s, s after the feed stops
 
 
 def feed_cycle(ser, stop):
     """(least, greatest, mean) of the slope angle (deg) of the series ``ser`` over the second half of
-    the feed, which stops at ``stop`` (s, heap.feed_stop_time): how far the heap swings between
+    the feed, which stops at ``stop`` (s, heap_measures.feed_stop_time): how far the heap swings between
     avalanches while it is fed (tests/validation/heap.md, "a stick-slip cycle")."""
     t, a = ser["time"], ser["slope_angle"]
     w = (t > 0.5 * stop) & (t <= stop) & (a > 0.0)  # the series holds 0 where the slope is undefined
@@ -59,13 +60,13 @@ def one_pour(phi, outputs, dx, extra, out):
     res = run_case(heap, {"mode": "pour", "phi": phi, "dx": dx, "outputs": outputs, **extra}, out=out,
                    progress=False, plot=False)
     ser = res.series
-    stop = heap.feed_stop_time(res)  # feed_time, or when the heap choked the inlet
+    stop = heap_measures.feed_stop_time(res)  # feed_time, or when the heap choked the inlet
     clear = float(np.min(ser["inlet_clearance"])) / dx  # cells between the inlet and the heap, at the closest
     return {"phi": phi, "outputs": outputs, "slope": float(ser["slope_angle"][-1]), "min_clearance_cells": clear,
             "feed_stop": stop, "fed_mass": float(ser["fed_mass"][-1]),
-            "max_speed": float(ser["max_speed"][-1]), "rest_after_stop": heap.rest_after_feed(res),
+            "max_speed": float(ser["max_speed"][-1]), "rest_after_stop": heap_measures.rest_after_feed(res),
             "deposit_fill": float(ser["deposit_fill"][-1]),
-            "at_rest": heap.at_rest_within(res, REST_WITHIN), "feed_cycle": feed_cycle(ser, stop),
+            "at_rest": heap_measures.at_rest_within(res, REST_WITHIN), "feed_cycle": feed_cycle(ser, stop),
             "wall_s": time.perf_counter() - t0}
 
 

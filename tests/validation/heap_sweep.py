@@ -27,6 +27,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from cases import heap  # noqa: E402
+from cases import heap_measures  # noqa: E402
 from cases.heap_figures import slope_against_phi_axes  # noqa: E402
 from cases.runner import run_case  # noqa: E402
 from cases.figure_files import save_figure  # noqa: E402
@@ -37,7 +38,7 @@ from twophase.results import Result  # noqa: E402
 def summarise(res, s, status, wall):
     ser = res.series
     t_stop = float(s.get("feed_time", 0.0)) if s.get("mode", "pour") == "pour" else 0.0
-    tr = heap.rest_time(res)
+    tr = heap_measures.rest_time(res)
     return {"status": status, "t_end": float(ser["time"][-1]), "slope": float(ser["slope_angle"][-1]),
             "left": float(ser["slope_left"][-1]), "right": float(ser["slope_right"][-1]),
             "max_speed": float(ser["max_speed"][-1]), "rest_after_stop": tr - t_stop if math.isfinite(tr) else None,

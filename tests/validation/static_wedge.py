@@ -36,10 +36,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from cases import heap  # noqa: E402
+from cases import heap_measures  # noqa: E402
 from cases.runner import run_case  # noqa: E402
 from cases.figure_files import save_figure  # noqa: E402
 
-REST_SPEED = heap.REST_SPEED  # m/s
+REST_SPEED = heap_measures.REST_SPEED  # m/s
 
 
 def one_wedge(beta, phi, dx, extra, out):
@@ -58,7 +59,7 @@ def one_wedge(beta, phi, dx, extra, out):
             "slope_end": float(ser["slope_angle"][-1]), "max_speed": float(speed.max()),
             "max_speed_stressed": float(speed[stressed].max()) if stressed.any() else 0.0,
             "fastest_from_toe_cells": toe / dx, "fastest_height_cells": float(y[k]) / dx,
-            "rest_time": heap.rest_time(res, REST_SPEED), "wall_s": time.perf_counter() - t0}
+            "rest_time": heap_measures.rest_time(res, REST_SPEED), "wall_s": time.perf_counter() - t0}
 
 
 def main():

@@ -1,11 +1,11 @@
 """A layer flowing down a rough incline, for tests/test_chute_friction.py and
-tests/validation/chute_flow.py.
+tests/validation/chute_flow.py (beside this file).
 
 Gravity is tilted by beta over a rough (no-slip) floor, and a long layer of thickness h, at the
 critical packing of about its own weight, starts sliding down it at U0. Away from its two ends the
 layer is an infinite slope: its base shears, and the friction it mobilises there decides whether the
 middle speeds up or slows down, a = g (sin beta - mu cos beta). At the critical state the report's
-stress is coaxial with the strain rate (equations.md section 4, property 1: principal stresses
+stress is coaxial with the strain rate (docs/theory.md §4, property 1: principal stresses
 (1 +- sin phi) p in pure shear), so a layer sheared parallel to the floor carries
 sigma_xy / -sigma_yy = sin phi on its shear plane: mu = sin phi, not the tan phi of a Coulomb sliding
 plane (Davis 1968, the zero-dilatancy limit of tan phi* = sin phi cos psi / (1 - sin phi sin psi)).
@@ -18,13 +18,11 @@ import math
 import numpy as np
 
 from cases import heap
-from cases.heap import G, L_REF
+from cases.solids_settings import G, granular_material
 from solids.model import SolidsModel
-from twophase.scene import Block, Boundaries, Domain, GranularMaterial, Scene, TimeControl, Wall
+from twophase.scene import Block, Boundaries, Domain, Scene, TimeControl, Wall
 
-_HEAP_DEFAULTS = {s.name: s.default for s in heap.SETTINGS}
-RHO_S = _HEAP_DEFAULTS["density"]  # kg/m^3, the heap case's material
-C_PRIME = _HEAP_DEFAULTS["c_prime"]  # C = c' rho_s g L_REF, as the heap case
+_HEAP_DEFAULTS = {s.name: s.default for s in heap.SETTINGS}  # the heap case's material
 
 
 def flowing_layer(phi, beta, dx=0.0125, h=0.05, nu0=0.405, U0=0.3, end_time=0.3, n=1.03, max_dt=2e-3,
@@ -40,7 +38,7 @@ def flowing_layer(phi, beta, dx=0.0125, h=0.05, nu0=0.405, U0=0.3, end_time=0.3,
     nu0 0.405 is near the critical packing of the layer's base pressure (p_c 310 Pa, against
     rho_s nu g h cos beta = 480-600 Pa), so the base shears at the critical state; n = 1.03 keeps the
     envelope near Mohr-Coulomb's off it."""
-    mat = GranularMaterial(density=RHO_S, phi_deg=phi, n=n, C=C_PRIME * RHO_S * G * L_REF)
+    mat = granular_material({**_HEAP_DEFAULTS, "phi": phi, "n": n})
     walls = Boundaries(left=Wall("free-slip"), right=Wall("free-slip"), bottom=Wall("no-slip"), top=Wall("free-slip"))
     b = math.radians(beta)
     scene = Scene(domain=Domain(length_x=3.0, length_y=3 * h, dx=dx), solids=mat, boundaries=walls,
