@@ -23,12 +23,12 @@ wedge_half_base centred on the floor, at nu0 and at rest, is released at t = 0 a
 settle_time. It tests slope stability without the avalanches that build a poured heap
 (tests/validation/static_wedge.py sweeps the slope).
 
-What a heap should do (tests/validation/heap.md): a cohesionless Mohr-Coulomb slope is stable up to
+What a heap should do (docs/heap.md): a cohesionless Mohr-Coulomb slope is stable up to
 beta = phi (factor of safety tan phi / tan beta), so a heap formed slowly stands at its friction
 angle and then stays at rest; the issue asks for phi +- 3 deg and rest (max speed below
 REST_SPEED) within 1 s of the feed stopping (at_rest_within). **That is not met, and at phi = 30
 and 40 it is out of reach of the report's model**: what has been measured, protocol by protocol and
-grid by grid, and why, is in tests/validation/heap.md. In short:
+grid by grid, and why, is in docs/heap.md. In short:
 - at the critical state the report's stress is coaxial with the strain rate, so a layer sheared
   along a slope carries tau / sigma_n = sin phi, not tan phi: an avalanche keeps flowing on any slope
   steeper than atan(sin phi) = 18.9 / 26.6 / 32.7 deg (phi = 20 / 30 / 40;
@@ -117,7 +117,7 @@ from twophase.scene import Block, Boundaries, Domain, Scene, TimeControl, Wall
 
 NAME = "heap"
 SUMMARY = "a heap poured through a narrow feed onto a rough floor, or a column collapse: slope angle against phi"
-#: The gentle pour (tests/validation/heap.md): the same 48 kg/m at a quarter of the rate, landing at
+#: The gentle pour (docs/heap.md): the same 48 kg/m at a quarter of the rate, landing at
 #: about 0.78 m/s (78 Pa on the apex against the default's 440 Pa), deposits near the critical packing
 #: of the heap's base pressure. Its slope depends far less on dx and the step; it does not come to rest.
 GENTLE_POUR = {"feed_rate": 10.0, "feed_time": 4.8, "feed_speed": 0.1, "feed_clearance": 0.03, "deposit_packing": 0.42}

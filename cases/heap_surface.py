@@ -24,7 +24,7 @@ area under the profile,
 is 1 for a uniformly seeded block, and should stay near 1 in a deposit: the packing nu_p the
 particles carry (and the strength p_c(nu) it gives) is then the packing of the space the heap
 occupies. Below 1 the particles stand apart as a skeleton whose mass fraction, fill x nu_p, is
-lower than the packing that carries its stress (tests/validation/heap.md, "The deposit's fill").
+lower than the packing that carries its stress (docs/heap.md, "The deposit's fill").
 """
 from __future__ import annotations
 

@@ -76,13 +76,13 @@ class SolidsModel:
     MIN_FULL_CELL_FILL (0.5) to 1. The share is also how full a cell of landing grains must be
     before it carries stress and stops them: below 0.5 a deposit freezes as a skeleton of
     particles standing apart (measured in gentle heap pours: at 0.25 the particles' bulk volumes
-    fill 0.28-0.53 of the heap, at 0.1 0.30, at 0.5 0.76-0.97; tests/validation/heap.md), whose
+    fill 0.28-0.53 of the heap, at 0.1 0.30, at 0.5 0.76-0.97; docs/heap.md), whose
     mass fraction is far below the packing that carries its stress.
     rest_on_no_slip: a grain closer to a no-slip wall than half its lattice spacing does not move into
     it, and drops the affine gradient of that component (walls.rest_on_no_slip); off (default).
     loaded_transfer: a particle of a stress-carrying cell takes its velocity from the faces of
     stress-carrying cells only (transfers.grid_to_loaded_particles); off (default), from all faces.
-    Both are opt-in settings of the heap case, measured in tests/validation/heap.md.
+    Both are opt-in settings of the heap case, measured in docs/heap.md.
     velocity_memory: the step starts from the last solved grid velocity carried with the material
     (solids/velocity_memory.py) instead of the particles' P2G, whose round trip smooths the velocity
     once a step (off: P2G).

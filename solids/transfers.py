@@ -266,7 +266,7 @@ def grid_to_loaded_particles(xp, yp, loaded, u_pad, v_pad, mask_u_pad, mask_v_pa
     (solids/continuity.py). Its affine gradient of that component is dropped (PIC at the edge): the
     renormalised stencil no longer has the B-spline's exact moments. Particles whose stencil lies
     wholly on loaded faces keep the values of grid_to_particles. Opt-in (SolidsModel(loaded_transfer)),
-    measured in tests/validation/heap.md."""
+    measured in docs/heap.md."""
     P = PAD
     inv = 1.0 / dx
     for p in range(xp.shape[0]):

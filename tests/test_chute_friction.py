@@ -4,7 +4,7 @@ At the critical state the report's stress is coaxial with the strain rate (docs/
 property 1), so a layer sheared parallel to a rough floor carries sigma_xy / -sigma_yy = sin phi there
 (Davis 1968: tan phi* = sin phi cos psi / (1 - sin phi sin psi), psi = 0). A Coulomb sliding plane
 would carry tan phi. This is why an avalanche keeps flowing on slopes down to atan(sin phi) and a
-poured heap ends near that angle (tests/validation/heap.md, "The heap's angle";
+poured heap ends near that angle (docs/heap.md, "The heap's angle";
 tests/validation/chute_flow.py measures the layer's acceleration on finer grids)."""
 import math
 

@@ -6,7 +6,7 @@ filled less has its mass spread over that share of the cell, so that the fringe 
 B-spline spreads beyond a free surface stays below nu_min and carries no stress. The share is also
 how full a cell of landing grains must be before it carries stress and stops them, so it sets how
 densely a deposit packs: below 0.5 a heap freezes as a skeleton of particles standing apart
-(tests/validation/heap.md, "The deposit's fill"), and such values are refused."""
+(docs/heap.md, "The deposit's fill"), and such values are refused."""
 import numpy as np
 import pytest
 

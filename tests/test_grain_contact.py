@@ -1,4 +1,4 @@
-"""Two opt-in rules for grains at the edge of the material (tests/validation/heap.md, "Light faces").
+"""Two opt-in rules for grains at the edge of the material (docs/heap.md, "Light faces").
 
 rest_on_no_slip (solids/walls.py): a grain closer to a no-slip wall than half its lattice spacing
 does not move into the wall, and drops the affine gradient of that component. grid_to_loaded_particles
@@ -102,7 +102,7 @@ def test_a_particle_of_a_loaded_cell_moves_with_the_loaded_faces_only():
 
 
 def test_with_loaded_transfer_a_gentle_phi_30_pour_stands_at_phi_and_rests_where_it_crept_without(tmp_path):
-    """The gentle pour with loaded_edge at dx 0.0125, 70 outputs (tests/validation/heap.md, "Light
+    """The gentle pour with loaded_edge at dx 0.0125, 70 outputs (docs/heap.md, "Light
     faces"): without loaded_transfer its heap still moved at 8.6e-3 m/s 1 s after the feed (27.1 deg);
     with it the heap stands at 28.9 deg and is at rest (4e-8 m/s) 0.75 s after the feed. Over nine
     pours per phi the rule brought phi = 20 and 30 to rest in the band in 9 of 9 each."""

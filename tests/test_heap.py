@@ -1,6 +1,6 @@
 """The heap case and its feed on coarse grids: the feed's bookkeeping (mass inside = fed mass, and
 particles only from the feed), restart with a feed, the slope measurement on a known profile, and
-what a heap must do (tests/validation/heap.md: a slope formed slowly stands at about phi and stays at rest)."""
+what a heap must do (docs/heap.md: a slope formed slowly stands at about phi and stays at rest)."""
 import numpy as np
 import pytest
 
@@ -153,7 +153,7 @@ def test_heap_settings_refuse_bad_input():
         heap.build(resolve(heap.SETTINGS, {"mode": "wedge", "wedge_slope": 36.0, "height": 0.25}))
 
 
-# --- the pour: what a heap does (tests/validation/heap.md) ----------------------------------------
+# --- the pour: what a heap does (docs/heap.md) ----------------------------------------
 @pytest.fixture(scope="module")
 def pour20(tmp_path_factory):
     """The default pour (1.2 s of feed, 1 s of settling) at phi = 20 deg on a coarse grid."""
@@ -264,7 +264,7 @@ def test_dense_wedge_far_steeper_than_phi_stands_with_the_n_5_envelope(tmp_path)
 def test_gentle_pour_slope_converges_in_the_step_and_the_grid(tmp_path):
     """The default stream lands at about 1.1 m/s and presses on the apex with Q v / w = 440 Pa,
     a third of the overburden at the base of the heap; on finer grids the heap spreads under it
-    (tests/validation/heap.md). A gentle pour (10 kg/s/m for 4.8 s at 0.1 m/s, 0.03 m clearance:
+    (docs/heap.md). A gentle pour (10 kg/s/m for 4.8 s at 0.1 m/s, 0.03 m clearance:
     78 Pa) with deposits near the critical state of the heap's pressure (deposit_packing 0.42) gives
     the same slope on both grids and both steps.
 

@@ -15,7 +15,7 @@ shear over the layer's normal weight ("floor"). --velocity-memory starts each st
 velocity instead of the particles' (docs/solver-consistency.md). Writes chute_flow.json and
 chute_flow.png (mu against dx for each pair, with sin phi and tan phi).
 
-Why it matters (tests/validation/heap.md, "The heap's angle"): an avalanche at the critical state keeps
+Why it matters (docs/heap.md, "The heap's angle"): an avalanche at the critical state keeps
 flowing on any slope steeper than atan(sin phi) = 18.9 / 26.6 / 32.7 deg for phi = 20 / 30 / 40, so a
 heap built by avalanches ends near that angle, not at phi.
 """

@@ -13,7 +13,7 @@ Restarts the run's model from its last checkpoint (the settings stored in the fi
 - the fastest particles: position, velocity, nu_p, and whether their cell carries stress.
 
 The checkpoint's particles are printed as stored, before the extra steps. Used to sort the pours
-of tests/validation/heap.md that do not come to rest: a toe spreading, a surface layer sliding on a
+of docs/heap.md that do not come to rest: a toe spreading, a surface layer sliding on a
 slope above phi, stress-free grains on the surface, or grains pulled by a light face.
 """
 from __future__ import annotations

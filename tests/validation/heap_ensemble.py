@@ -12,7 +12,7 @@ the slope's swing over the second half of the feed, time to rest after the feed 
 ensemble: mean and standard deviation of the slope, how many runs are within phi +- 3 deg, and how
 many are at rest (max speed < 1e-3 m/s to the end, reached within 1 s of the feed stopping), and in
 how many the heap grew up to the inlet (heap.inlet_clearance below one cell: the feed then inserts
-its rows into the heap, so the slope measures the inlet height). Target (tests/validation/heap.md; the
+its rows into the heap, so the slope measures the inlet height). Target (docs/heap.md; the
 issue): slope = phi +- 3 deg, at rest within 1 s. --gentle pours the gentle protocol of
 cases/heap.py (heap.GENTLE_POUR), whose slope depends far less on dx and the step. Draws
 slope_ensemble.png (every run, the mean +- one standard deviation, the band) and writes
@@ -47,7 +47,7 @@ REST_SPEED, REST_WITHIN = heap_measures.REST_SPEED, 1.0  # m/s, s after the feed
 def feed_cycle(ser, stop):
     """(least, greatest, mean) of the slope angle (deg) of the series ``ser`` over the second half of
     the feed, which stops at ``stop`` (s, heap_measures.feed_stop_time): how far the heap swings between
-    avalanches while it is fed (tests/validation/heap.md, "a stick-slip cycle")."""
+    avalanches while it is fed (docs/heap.md, "a stick-slip cycle")."""
     t, a = ser["time"], ser["slope_angle"]
     w = (t > 0.5 * stop) & (t <= stop) & (a > 0.0)  # the series holds 0 where the slope is undefined
     if not w.any():

@@ -8,7 +8,7 @@ each stiffness c' of the critical pressure p_c = C (nu - nu_min)/(nu_max - nu), 
 L = 1 m (report eq. 5), and prints the final slope against the ratio Pi = C / (rho_s nu g H) of that
 stress scale to the heap's overburden (nu: the particles' mean packing, H: the heap height).
 
-Why it matters (tests/validation/heap.md: a cohesionless Mohr-Coulomb slope stands at phi): below p_c
+Why it matters (docs/heap.md: a cohesionless Mohr-Coulomb slope stands at phi): below p_c
 the Srivastava-Sundaresan envelope allows q/p = sqrt(2) sin(phi) (n - (n - 1)(p/p_c)^(1/(n - 1))),
 up to n times the Mohr-Coulomb ratio (docs/theory.md §3). A heap whose overburden is small
 against C sits at p << p_c and is stronger than Mohr-Coulomb; one with Pi ~ 1 sits near the

@@ -8,7 +8,7 @@ final slope angle (cases/heap_surface.py: least-squares lines through h(x) betwe
 the heap height, mean of the flanks), each flank, the final max particle speed, the time to come to
 rest (max speed < 1e-3 m/s to the end, at output resolution) after the feed stops or the release,
 the runout, the share of loose particles (nu < nu_min) and the mass balance; a run that stops
-(blow-up) is reported with where it stopped. Target (tests/validation/heap.md): slope = phi within
+(blow-up) is reported with where it stopped. Target (docs/heap.md): slope = phi within
 +-3 deg, and at rest within 1 s. Draws slope_vs_phi.png with the +-3 deg band and writes summary.json.
 """
 from __future__ import annotations

@@ -5,7 +5,7 @@
 
 A poured heap's slope is where its last avalanche stopped; this script asks the simpler question
 underneath it. A symmetric triangular heap of slope beta (heap case, mode = wedge) is seeded at rest
-and released under gravity for settle_time. Target (tests/validation/heap.md; Nedderman 1992, ch. 2): a
+and released under gravity for settle_time. Target (docs/heap.md; Nedderman 1992, ch. 2): a
 cohesionless Mohr-Coulomb slope is statically admissible for beta < phi (factor of safety
 tan phi / tan beta), so below phi the wedge should keep its slope and stay at rest (max particle
 speed < 1e-3 m/s, the heap issue's threshold), and above phi it should slump towards phi.
