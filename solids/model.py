@@ -90,7 +90,7 @@ class SolidsModel:
     """
 
     def __init__(self, scene, penalty=10.0, tol=1e-4, max_iterations=10000, particles: Particles | None = None,
-                 feed=None, cap_at_cell_packing=False, spacing_tolerance=None, anderson=0, hold_at_no_slip=False,
+                 feed=None, cap_at_cell_packing=False, spacing_tolerance=None, hold_at_no_slip=False,
                  dilate_to_critical_state=False, deposit_packing=None, loaded_edge=False,
                  full_cell_fill=FULL_CELL_FILL, rest_on_no_slip=False, loaded_transfer=False, velocity_memory=False,
                  method="alg2"):
@@ -140,7 +140,7 @@ class SolidsModel:
         self.op = StrainRateOperator(g.nx, g.ny, g.dx, self.signs["left"], self.signs["right"],
                                      self.signs["bottom"], self.signs["top"])
         self.solver = PlasticMomentumSolver(self.op, stress_constants(self.material).yield_set(), tol=tol,
-                                            max_iterations=max_iterations, anderson=anderson,
+                                            max_iterations=max_iterations,
                                             loaded_edge=loaded_edge, method=method)
         # e0 of a unit tangential velocity of each wall alone, for the wall shear (fixed by the grid)
         self.unit_wall_terms = {s: self.op.wall_term(*(1.0 if t == s else 0.0 for t in SIDES)) for s in SIDES}

@@ -27,15 +27,6 @@ one sparse Cholesky-like factorisation (SuperLU) per step serves every iteration
 back-solve; rigid zones come out exactly rigid (no Delta_min); and the step is limited only by the
 particle CFL, not by any viscosity or by the stiffness of p_c near nu_max. Warm-starting lambda from
 the previous step makes quasi-static steps converge in a few tens of iterations.
-
-Anderson acceleration (PlasticMomentumSolver(anderson=m), class Anderson; off by default): three
-steps from the same state, 1 thread, busy machine, iterations to the tolerance: passive earth
-pressure dx 0.04, 1897 plain against 1173 with m = 5; bin flow dx 0.02, 1295 against 875 (1.5-1.6
-times fewer). Each accelerated iteration costs about 1.3 times a plain one (the history products
-and a projection whose warm start is disturbed by the extrapolation), so the wall time gained is
-small (7.4 against 8.3 s, 7.3 against 7.2 s: within the noise of that machine). Its products are
-numba loops: through NumPy they went to a threaded BLAS, which on the busy 2-core machine took
-6 ms per vector norm (measured), more than the rest of the iteration.
 """
 from __future__ import annotations
 
@@ -97,82 +88,6 @@ class WallFriction:
     tan_delta: np.ndarray
 
 
-@njit(cache=True)
-def _normal_equations(F, f):
-    """F F^T and F f for the least-squares problem of Anderson acceleration (plain loops: a BLAS
-    call per product is slower here, and a threaded BLAS on a busy machine much slower, measured)."""
-    k, n = F.shape
-    A = np.zeros((k, k))
-    b = np.zeros(k)
-    for i in range(k):
-        s = 0.0
-        for c in range(n):
-            s += F[i, c] * f[c]
-        b[i] = s
-        for j in range(i + 1):
-            s = 0.0
-            for c in range(n):
-                s += F[i, c] * F[j, c]
-            A[i, j] = s
-            A[j, i] = s
-    return A, b
-
-
-@njit(cache=True)
-def _combine(g, G, theta):
-    """g - theta . G (the accelerated iterate)."""
-    out = g.copy()
-    for i in range(G.shape[0]):
-        for c in range(g.shape[0]):
-            out[c] -= theta[i] * G[i, c]
-    return out
-
-
-class Anderson:
-    """Anderson acceleration (type II, Walker & Ni 2011, SIAM J. Numer. Anal. 49) of a fixed-point
-    map x -> G(x): with f = G(x) - x and the last m differences dF, dG of f and G, the next iterate
-    is G(x) - dG theta, theta = argmin |f - dF theta|. Applied to ALG2 as in Zhang et al. 2019
-    (ACM TOG 38(6), "Accelerating ADMM for efficient simulation and optimization"), with their
-    safeguard: where the residual |f| grew since the last iterate, the history is dropped and the
-    plain ALG2 iterate G(x) is taken, so the method falls back to ALG2 and keeps its convergence."""
-
-    def __init__(self, m, safeguard=1.0):
-        self.m = m
-        self.safeguard = safeguard
-        self.resets = 0
-        self.reset()
-
-    def reset(self):
-        self.dF, self.dG = [], []
-        self.g_prev = self.f_prev = None
-        self.f_norm = math.inf
-
-    def step(self, x, g):
-        f = g - x
-        fn = math.sqrt(_normal_equations(f[None, :], f)[1][0])
-        if fn > self.safeguard * self.f_norm and self.dF:  # extrapolation made it worse: plain ALG2
-            self.resets += 1
-            self.reset()
-        if self.g_prev is not None:
-            self.dF.append(f - self.f_prev)
-            self.dG.append(g - self.g_prev)
-            if len(self.dF) > self.m:
-                self.dF.pop(0)
-                self.dG.pop(0)
-        self.g_prev, self.f_prev, self.f_norm = g, f, fn
-        if not self.dF:
-            return g
-        F = np.array(self.dF)  # (k, n), k <= m
-        A, b = _normal_equations(F, f)
-        k = len(b)
-        try:
-            theta = np.linalg.solve(A + 1e-12 * np.trace(A) * np.eye(k), b)
-        except np.linalg.LinAlgError:
-            self.reset()
-            return g
-        return _combine(g, np.array(self.dG), theta)
-
-
 @dataclass
 class SolveStats:
     """iterations; converged (residual <= tol); primal_residual |B u + e0 - gamma|max (1/s);
@@ -194,12 +109,11 @@ class PlasticMomentumSolver:
     loaded_edge: which points carry stress at the material's edge (solids/strain_rate_operator.py)
     """
 
-    def __init__(self, op, constants, tol=1e-4, max_iterations=10000, relaxation=1.6, anderson=0, loaded_edge=False,
+    def __init__(self, op, constants, tol=1e-4, max_iterations=10000, relaxation=1.6, loaded_edge=False,
                  method="alg2"):
         self.op = op
         self.method = method  # "alg2" or "newton" (solids/augmented_newton.py)
         self.loaded_edge = loaded_edge  # the edge rule of solids/strain_rate_operator.py
-        self.anderson = anderson  # depth m of the Anderson acceleration (0: plain ALG2)
         self.relaxation = relaxation
         self.r_factor = 1.0  # multiplier on the caller's r found by residual balancing
         self.sin_phi, self.n_dil, self.n_com, self.model, self.cutoff = constants
@@ -294,26 +208,8 @@ class PlasticMomentumSolver:
         u_a = u_full[idx].copy()
         self.history = []  # per iteration: (residual, primal, velocity change, r)
         stats = SolveStats(0, False, math.inf, math.inf)
-        accel = Anderson(self.anderson) if self.anderson > 0 and n_act else None
-
-        def state_vector():  # in the metric |lambda|^2 / r + r |gamma|^2 of ALG2
-            parts = [lam[active].ravel() / math.sqrt(r), gam[active].ravel() * math.sqrt(r)]
-            if nf:
-                rw_ = r / op.dx
-                parts += [self.lam_wall[ok] / math.sqrt(rw_), self.gamma_wall[ok] * math.sqrt(rw_)]
-            return np.concatenate(parts)
-
-        def set_state_vector(v):
-            na = 4 * n_act
-            lam[active] = (v[:na] * math.sqrt(r)).reshape(-1, 4)
-            gam[active] = (v[na:2 * na] / math.sqrt(r)).reshape(-1, 4)
-            if nf:
-                rw_ = r / op.dx
-                self.lam_wall[ok] = v[2 * na:2 * na + nf] * math.sqrt(rw_)
-                self.gamma_wall[ok] = v[2 * na + nf:] / math.sqrt(rw_)
 
         for it in range(1, self.max_iterations + 1):
-            x_in = state_vector() if accel is not None else None
             rw = r / op.dx
             gam_prev = gam[:, [0, 1, 3]].copy() if it % BALANCE_EVERY == 0 else None
             lam_rows[:] = op.to_rows(lam[:, [0, 1, 3]])
@@ -360,11 +256,6 @@ class PlasticMomentumSolver:
                     r *= f
                     self.r_factor *= f
                     lu = factorise(r)
-                    if accel is not None:
-                        accel.reset()  # a new penalty is a new fixed-point map
-                        continue
-            if accel is not None:
-                set_state_vector(accel.step(x_in, state_vector()))
         return self._finish(r, stats, u_full, idx, u_a, active, free)
 
     def _finish(self, r, stats, u_full, idx, u_a, active, free):
