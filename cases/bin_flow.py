@@ -89,7 +89,7 @@ def build(settings: dict):
                   blocks=(Block(0.0, width, 0.0, s["fill_height"], s["nu0"]),),
                   particles_per_cell=s["particles_per_cell"],
                   time=TimeControl(end_time=end, dt=s["dt"], cfl=s["cfl"], output_interval=end / s["outputs"],
-                                   checkpoint_interval=end / s["outputs"]))  # long runs can be continued
+                                   checkpoint_interval=end / s["outputs"]))
     model = SolidsModel(scene, **solver_options(s), velocity_memory=True)
     return scene, model
 

@@ -15,10 +15,12 @@ Exit status: 0 success; 2 bad input (one line on stderr naming the problem, no t
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 
 from twophase.errors import BlowUpError, InputError
+from twophase.simulation import CHECKPOINT_WALL
 
 EXIT_INPUT, EXIT_BLOWUP, EXIT_INTERRUPT = 2, 3, 130
 
@@ -72,8 +74,12 @@ def cmd_run(args, parser) -> int:
     if not args.case:
         raise InputError("twophase run: name a case (twophase list shows them)")
     module = registry.load(args.case)
-    result = runner.run_case(module, _parse_sets([x for group in args.set for x in group]), out=args.out, progress=not args.no_progress,
-                             restart=args.restart, config=args.config)
+    if not (math.isfinite(args.checkpoint_every) and args.checkpoint_every >= 0):
+        raise InputError(f"--checkpoint-every = {args.checkpoint_every:g} is out of range: valid 0 <= seconds "
+                         f"(0: checkpoints at outputs only)")
+    result = runner.run_case(module, _parse_sets([x for group in args.set for x in group]), out=args.out,
+                             progress=not args.no_progress, restart=args.restart, config=args.config,
+                             checkpoint_wall=args.checkpoint_every)
     print(f"wrote {result.path} ({len(result.times)} outputs, t = {result.times[-1]:g} s) and "
           f"{result.path.with_suffix('.xdmf').name}")
     for p in getattr(result, "figures", []):
@@ -131,6 +137,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/CASE)")
     p.add_argument("--restart", metavar="FILE", help="continue the run in FILE from its last checkpoint")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--checkpoint-every", type=float, default=CHECKPOINT_WALL, metavar="SECONDS",
+                   help=f"wall time between checkpoints written between outputs (s; default {CHECKPOINT_WALL:g}, "
+                        f"0: at outputs only)")
     p.set_defaults(func=lambda a, _p=p: cmd_run(a, _p))
 
     p = sub.add_parser("show", help="summarise a run file", description="Summarise a run file: scene, times, "

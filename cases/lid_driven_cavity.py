@@ -56,7 +56,8 @@ def build(settings: dict):
     scene = Scene(name=NAME, phases=("fluid",), domain=Domain(LENGTH, LENGTH, LENGTH / n), gravity=(0.0, 0.0),
                   fluid=FluidMaterial(DENSITY, mu), boundaries=Boundaries(wall, wall, wall, lid),
                   time=TimeControl(end_time=settings["end_time"], dt=settings["dt"], cfl=settings["cfl"],
-                                   output_interval=settings["output_interval"]))
+                                   output_interval=settings["output_interval"],
+                                   checkpoint_interval=settings["output_interval"]))
     return scene, FluidModel.from_scene(scene)
 
 

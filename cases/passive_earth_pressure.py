@@ -89,7 +89,8 @@ def build(settings: dict):
                   boundaries=Boundaries(left=wall, right=far_end, bottom=floor, top=Wall("free-slip")),
                   blocks=blocks,
                   particles_per_cell=s["particles_per_cell"],
-                  time=TimeControl(end_time=end_time, dt=s["dt"], cfl=s["cfl"], output_interval=end_time / s["outputs"]))
+                  time=TimeControl(end_time=end_time, dt=s["dt"], cfl=s["cfl"], output_interval=end_time / s["outputs"],
+                                   checkpoint_interval=end_time / s["outputs"]))
     model = SolidsModel(scene, **solver_options(s), velocity_memory=True)
     return scene, model
 

@@ -55,7 +55,8 @@ def build(settings: dict):
     scene = Scene(name=NAME, phases=("fluid",), domain=Domain(CHANNEL_CELLS * dx, h, dx), gravity=(G / rho, 0.0),
                   fluid=FluidMaterial(rho, mu), boundaries=Boundaries(periodic, periodic, wall, wall),
                   time=TimeControl(end_time=settings["end_time"], dt=settings["dt"], cfl=settings["cfl"],
-                                   output_interval=settings["output_interval"]))
+                                   output_interval=settings["output_interval"],
+                                   checkpoint_interval=settings["output_interval"]))
     return scene, FluidModel.from_scene(scene)
 
 

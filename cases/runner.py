@@ -22,7 +22,7 @@ from twophase.errors import InputError, describe_range
 from twophase.output import Output
 from twophase.results import Result
 from twophase.scene_io import read_toml
-from twophase.simulation import Simulation
+from twophase.simulation import CHECKPOINT_WALL, Simulation
 
 from . import registry
 from .settings import resolve
@@ -60,7 +60,7 @@ def resolve_settings(module: ModuleType, settings: dict | None = None, config=No
 
 
 def run_case(module, settings: dict | None = None, out=None, progress: bool = True, restart=None,
-             config=None, plot: bool = True) -> Result:
+             config=None, plot: bool = True, checkpoint_wall: float = CHECKPOINT_WALL) -> Result:
     """Run a case and return its Result (figures, if the case draws any, in ``result.figures``).
 
     module    the case module (or its name)
@@ -69,20 +69,23 @@ def run_case(module, settings: dict | None = None, out=None, progress: bool = Tr
     restart   a run file of this case to continue from its last checkpoint (settings come from it)
     config    a TOML file with a [settings] table
     plot      draw the case's figures after the run
+    checkpoint_wall  wall time (s) after which a step between outputs is followed by a checkpoint
+                     (0: checkpoints at outputs only)
     """
     module = case_module(module)
     if restart is not None:
         if settings or config is not None:
             raise InputError("--set/--config cannot be used with --restart: the run continues with the "
                              "settings stored in its file")
-        return _restart(module, Path(restart), out, progress, plot)
+        return _restart(module, Path(restart), out, progress, plot, checkpoint_wall)
     values = resolve_settings(module, settings, config)
     scene, model = module.build(values)
     out_dir = Path(out) if out is not None else Path("runs") / module.NAME
     attrs = {"case": module.NAME, "settings_json": json.dumps(values)}
     attrs.update({f"settings.{k}": v for k, v in values.items()})
     writer = Output(out_dir / f"{module.NAME}.h5", attrs)
-    sim = Simulation(scene, model, writer=writer, progress=progress, extra_series=case_series(module, values))
+    sim = Simulation(scene, model, writer=writer, progress=progress, extra_series=case_series(module, values),
+                     checkpoint_wall=checkpoint_wall)
     result = sim.run()
     return _figures(module, result, out_dir, plot)
 
@@ -93,7 +96,7 @@ def case_series(module, settings: dict):
     return None if series is None else functools.partial(series, settings=settings)
 
 
-def _restart(module, path: Path, out, progress, plot) -> Result:
+def _restart(module, path: Path, out, progress, plot, checkpoint_wall) -> Result:
     old = Result.open(path)
     if old.case != module.NAME:
         raise InputError(f"{path} is a run of {old.case or 'no case'!r}, not of {module.NAME!r}")
@@ -102,7 +105,8 @@ def _restart(module, path: Path, out, progress, plot) -> Result:
     if scene != old.scene:
         raise InputError(f"case {module.NAME!r} now builds a different scene from the one in {path}; "
                          f"it cannot be continued exactly")
-    sim = Simulation.restart(path, model, progress=progress, extra_series=case_series(module, values))
+    sim = Simulation.restart(path, model, progress=progress, extra_series=case_series(module, values),
+                             checkpoint_wall=checkpoint_wall)
     result = sim.run()
     return _figures(module, result, Path(out) if out is not None else path.parent, plot)
 

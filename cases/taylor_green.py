@@ -58,7 +58,8 @@ def build(settings: dict):
     scene = Scene(name=NAME, phases=("fluid",), domain=Domain(side, side, side / n), gravity=(0.0, 0.0),
                   fluid=FluidMaterial(DENSITY, mu), boundaries=Boundaries(periodic, periodic, periodic, periodic),
                   time=TimeControl(end_time=settings["end_time"], dt=settings["dt"], cfl=settings["cfl"],
-                                   output_interval=settings["output_interval"]))
+                                   output_interval=settings["output_interval"],
+                                   checkpoint_interval=settings["output_interval"]))
     model = FluidModel.from_scene(scene)
     model.set_velocity(*exact_velocity(model.grid, U0, model.nu, 0.0), project_it=False)
     return scene, model

@@ -66,10 +66,11 @@ def assert_xdmf_consistent(h5_path, killed=False):
     return refs
 
 
-def kill_after_outputs(cmd, out_dir, outputs: int, timeout=30.0):
-    """Start ``cmd``; SIGKILL it once the XDMF in ``out_dir`` lists ``outputs`` times."""
+def kill_after_outputs(cmd, out_dir, outputs: int, timeout=30.0, name="heat-test"):
+    """Start ``cmd``; SIGKILL it once the XDMF of run ``name`` in ``out_dir`` lists ``outputs``
+    times. Returns the path of the run file."""
     proc = subprocess.Popen(cmd, env=cli_env(), cwd=out_dir, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    xdmf = Path(out_dir) / "heat-test.xdmf"
+    xdmf = Path(out_dir) / f"{name}.xdmf"
     deadline = time.monotonic() + timeout
     try:
         while time.monotonic() < deadline:
@@ -82,7 +83,7 @@ def kill_after_outputs(cmd, out_dir, outputs: int, timeout=30.0):
     finally:
         proc.wait()
     assert proc.returncode == -signal.SIGKILL
-    return Path(out_dir) / "heat-test.h5"
+    return Path(out_dir) / f"{name}.h5"
 
 
 def cli_env() -> dict:

@@ -20,7 +20,8 @@ Layout of ``<run>.h5`` (times in s, lengths in m)::
     /checkpoints/<k>        one group per checkpoint (k zero-padded): the arrays of
                             model.get_state(); attributes time, step, n_outputs (outputs written
                             before it), rng_state (JSON of the numpy bit generator, when the model
-                            has one in ``model.rng``) and complete (set last)
+                            has one in ``model.rng``), loop (JSON of the time loop's records since
+                            the last output) and complete (set last)
 
 ``<run>.xdmf`` lists every completed output time as a temporal collection per mesh: ``cells`` (a
 2-D structured mesh through the cell corners; cell fields are Cell-centred, node fields
@@ -79,6 +80,7 @@ class Checkpoint:
     n_outputs: int
     state: dict
     rng_state: str | None
+    loop: dict | None = None  # the time loop's records since the last output (Simulation.loop_record)
 
 
 class Output:
@@ -226,8 +228,9 @@ class Output:
         return k
 
     def write_checkpoint(self, time: float, step: int, n_outputs: int, state: dict,
-                         rng_state: str | None = None) -> int:
-        """Store a state to continue from; returns the checkpoint index."""
+                         rng_state: str | None = None, loop: dict | None = None) -> int:
+        """Store a state to continue from, with the time loop's own records (a dict of numbers);
+        returns the checkpoint index."""
         cps = self.file["checkpoints"]
         k = max((int(x) for x in cps), default=-1) + 1
         g = cps.create_group(key(k))
@@ -238,6 +241,8 @@ class Output:
         g.attrs["n_outputs"] = int(n_outputs)
         if rng_state is not None:
             g.attrs["rng_state"] = rng_state
+        if loop is not None:
+            g.attrs["loop"] = json.dumps(loop)
         g.attrs["complete"] = True
         self.flush()
         return k
@@ -294,8 +299,9 @@ def read_checkpoint(f: h5py.File, index: int) -> Checkpoint:
 
     g.visititems(take)
     rng = g.attrs.get("rng_state")
+    loop = g.attrs.get("loop")
     return Checkpoint(index, float(g.attrs["time"]), int(g.attrs["step"]), int(g.attrs["n_outputs"]),
-                      state, None if rng is None else str(rng))
+                      state, None if rng is None else str(rng), None if loop is None else json.loads(loop))
 
 
 # mesh name -> (points, the locations of the fields it carries with their centring)

@@ -13,9 +13,12 @@ the last output) is stored as a checkpoint, and :class:`BlowUpError` is raised n
 place and the likely cause.
 
 Checkpoints are written at the first output at or after each multiple of
-``scene.time.checkpoint_interval`` (none when it is 0), and always at the end. A run continued with
-:meth:`Simulation.restart` takes the same steps as the uninterrupted run, so its results are
-identical bit for bit: the dt sequence depends only on the model state and the time.
+``scene.time.checkpoint_interval`` (none when it is 0), after any step that ends ``checkpoint_wall``
+seconds of wall time after the last checkpoint (a long run between outputs loses at most that
+much), and always at the end. A checkpoint holds the model's state and the loop's own records since
+the last output, so a run continued with :meth:`Simulation.restart` takes the same steps as the
+uninterrupted run and its results are identical bit for bit: the dt sequence depends only on the
+model state and the time.
 
 A model whose step runs an iterative solve reports how it ended (``model.solver_status()``, a
 twophase.model.SolverStatus). The loop records, at every output, ``solver_iterations`` (the most
@@ -39,6 +42,8 @@ from .model import Model
 from .output import Output
 from .results import Result
 from .scene import Scene
+
+CHECKPOINT_WALL = 300.0  # s of wall time between checkpoints written between outputs
 
 LOOP_SERIES = ("time", "step", "dt")
 SOLVER_SERIES = ("solver_iterations", "solver_iterations_total", "solver_residual", "unconverged_steps")
@@ -83,10 +88,11 @@ class Simulation:
     writer        an Output, a path for the .h5 file, or None for runs/<scene.name>/<scene.name>.h5
     progress      show a tqdm progress bar on stderr (simulated time; steps/s, dt and ETA)
     extra_series  callable(model) -> dict[str, float] of derived scalars recorded at each output
+    checkpoint_wall  wall time (s) after which a step is followed by a checkpoint, 0 for none
     """
 
     def __init__(self, scene: Scene, model: Model, writer=None, progress: bool = True,
-                 extra_series: Callable | None = None):
+                 extra_series: Callable | None = None, checkpoint_wall: float = CHECKPOINT_WALL):
         self.scene = scene
         self.model = model
         if writer is None:
@@ -94,10 +100,14 @@ class Simulation:
         self.output = writer if isinstance(writer, Output) else Output(writer)
         self.progress = progress
         self.extra_series = extra_series
+        if not (math.isfinite(checkpoint_wall) and checkpoint_wall >= 0):
+            raise ValueError(f"checkpoint_wall = {checkpoint_wall!r} s must be a finite number >= 0")
+        self.checkpoint_wall = checkpoint_wall
+        self._last_checkpoint_wall = _wallclock.perf_counter()
         self.step = 0
         self.last_dt = 0.0  # the largest step since the last output
         self._resumed = False
-        self._good = None  # (time, step, n_outputs, state, rng) of the last output
+        self._good = None  # (time, step, n_outputs, state, rng, loop record) of the last output
         self._good_saved = False
         self.unconverged_steps = 0  # steps whose solve stopped short of its tolerance, so far
         self._iterations = 0  # the most iterations of a step since the last output
@@ -107,7 +117,7 @@ class Simulation:
     # --- continuing a run ------------------------------------------------------------------
     @classmethod
     def restart(cls, path, model: Model, checkpoint: int = -1, progress: bool = True,
-                extra_series: Callable | None = None) -> "Simulation":
+                extra_series: Callable | None = None, checkpoint_wall: float = CHECKPOINT_WALL) -> "Simulation":
         """Continue the run in file ``path`` from its last (or the given) checkpoint.
 
         ``model`` must be built from the same scene and settings (the case runner does that from
@@ -120,16 +130,33 @@ class Simulation:
         if model.time != cp.time:
             model.time = cp.time
         _set_rng_state(model, cp.rng_state)
-        sim = cls(scene, model, writer=out, progress=progress, extra_series=extra_series)
+        sim = cls(scene, model, writer=out, progress=progress, extra_series=extra_series,
+                  checkpoint_wall=checkpoint_wall)
         sim.step = cp.step
-        if "unconverged_steps" in out.file["series"] and cp.n_outputs > 0:
-            sim.unconverged_steps = int(out.file["series"]["unconverged_steps"][cp.n_outputs - 1])
-        if "solver_iterations_total" in out.file["series"] and cp.n_outputs > 0:
-            sim.total_iterations = int(out.file["series"]["solver_iterations_total"][cp.n_outputs - 1])
+        if cp.loop is not None:
+            sim._set_loop_record(cp.loop)
+        else:  # a file from before the loop record: its checkpoints were all at outputs
+            if "unconverged_steps" in out.file["series"] and cp.n_outputs > 0:
+                sim.unconverged_steps = int(out.file["series"]["unconverged_steps"][cp.n_outputs - 1])
+            if "solver_iterations_total" in out.file["series"] and cp.n_outputs > 0:
+                sim.total_iterations = int(out.file["series"]["solver_iterations_total"][cp.n_outputs - 1])
         sim._resumed = True
-        sim._good = (cp.time, cp.step, cp.n_outputs, cp.state, cp.rng_state)
+        sim._good = (cp.time, cp.step, cp.n_outputs, cp.state, cp.rng_state, sim.loop_record())
         sim._good_saved = True
         return sim
+
+    def loop_record(self) -> dict:
+        """What the loop has counted that is not in the model's state: the largest step and the
+        solve records since the last output, and the solve totals so far."""
+        return {"last_dt": self.last_dt, "iterations": self._iterations, "residual": self._residual,
+                "unconverged_steps": self.unconverged_steps, "total_iterations": self.total_iterations}
+
+    def _set_loop_record(self, rec: dict) -> None:
+        self.last_dt = float(rec["last_dt"])
+        self._iterations = int(rec["iterations"])
+        self._residual = float(rec["residual"])
+        self.unconverged_steps = int(rec["unconverged_steps"])
+        self.total_iterations = int(rec["total_iterations"])
 
     # --- the clock -------------------------------------------------------------------------
     def output_time(self, k: int) -> float:
@@ -191,6 +218,9 @@ class Simulation:
                         rate = (self.step - steps0) / max(_wallclock.perf_counter() - wall0, 1e-9)
                         bar.set_postfix_str(f"{rate:.3g} steps/s, dt={self.last_dt:.3g} s", refresh=False)
                     if t_out - model.time > tol:
+                        if (self.checkpoint_wall > 0 and
+                                _wallclock.perf_counter() - self._last_checkpoint_wall >= self.checkpoint_wall):
+                            self._checkpoint_now()
                         continue
                 self._write_output()
                 n_out = out.n_outputs
@@ -294,16 +324,26 @@ class Simulation:
                            f"longer finite; likely cause: a time step above the stability limit")
             series[name] = v
         k = self.output.write_output(series, fields)
-        state = {name: np.array(v, copy=True) for name, v in model.get_state().items()}
-        self._good = (t, self.step, k + 1, state, _rng_state(model))
-        self._good_saved = False
         self.last_dt = 0.0
         self._iterations, self._residual = 0, 0.0
+        state = {name: np.array(v, copy=True) for name, v in model.get_state().items()}
+        self._good = (t, self.step, k + 1, state, _rng_state(model), self.loop_record())
+        self._good_saved = False
 
     def _checkpoint_good(self) -> int:
-        t, step, n_outputs, state, rng = self._good
-        k = self.output.write_checkpoint(t, step, n_outputs, state, rng)
+        """Store the state of the last output."""
+        k = self.output.write_checkpoint(*self._good)
         self._good_saved = True
+        self._last_checkpoint_wall = _wallclock.perf_counter()
+        return k
+
+    def _checkpoint_now(self) -> int:
+        """Store the state after the step just taken (between outputs)."""
+        model = self.model
+        state = {name: np.array(v, copy=True) for name, v in model.get_state().items()}
+        k = self.output.write_checkpoint(float(model.time), self.step, self.output.n_outputs, state,
+                                         _rng_state(model), self.loop_record())
+        self._last_checkpoint_wall = _wallclock.perf_counter()
         return k
 
     def _stop(self, problem: str):
