@@ -46,7 +46,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cases.settings import Setting, with_defaults
+from cases.settings import Setting, with_defaults, with_ranges
 from cases.solids_settings import G, MATERIAL_SETTINGS, STEP_SETTINGS, granular_material, solver_options
 from solids.model import SolidsModel
 from twophase.errors import InputError
@@ -56,7 +56,7 @@ NAME = "bin-flow"
 SUMMARY = "discharge of a 0.5 m bin through a 0.1 m floor aperture: nu, velocity, aperture speed (report section 4, Figs. 8-10)"
 
 SETTINGS = (
-    *with_defaults(MATERIAL_SETTINGS, model="critical-state", phi=20.0),
+    *with_ranges(with_defaults(MATERIAL_SETTINGS, model="critical-state", phi=20.0), c_prime=(0.3, 5.0)),
     Setting("wall_friction", 20.0, "deg", "Coulomb friction angle delta of the walls and floor (0: smooth)", lo=0.0, hi=90.0, hi_open=True),
     Setting("bin_width", 0.5, "m", "bin width W (report: 0.5)", lo=0.05, hi=10.0),
     Setting("aperture", 0.1, "m", "width D of the slot centred in the floor (report: 0.1; 0: a closed bin)", lo=0.0),

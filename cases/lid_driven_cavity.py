@@ -32,7 +32,7 @@ SETTINGS = (
     Setting("lid_velocity", 1.0, "m/s", "lid speed U", lo=0, lo_open=True),
     Setting("end_time", 20.0, "s", "simulated time", lo=0, lo_open=True),
     Setting("output_interval", 1.0, "s", "time between outputs", lo=0, lo_open=True),
-    Setting("dt", 0.0, "s", "fixed step (0: adaptive, CFL and viscous limit)", lo=0),
+    Setting("dt", 0.0, "s", "largest time step; the CFL and viscous limits apply below it (0: those alone)", lo=0),
     Setting("cfl", 0.5, "", "fraction of the stable step", lo=0, hi=1, lo_open=True),
 )
 

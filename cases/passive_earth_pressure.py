@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cases.settings import Setting, with_defaults
+from cases.settings import Setting, with_defaults, with_ranges
 from cases.solids_settings import G, MATERIAL_SETTINGS, STEP_SETTINGS, granular_material, solver_options
 from solids.model import SolidsModel
 from twophase.scene import Block, Boundaries, Domain, Scene, TimeControl, Wall
@@ -49,12 +49,12 @@ NAME = "passive-earth-pressure"
 SUMMARY = "wall pushed into a 0.5 m sand bed: Kp against S/H (report section 3, Figs. 4-7)"
 
 SETTINGS = (
-    *with_defaults(MATERIAL_SETTINGS, phi=31.0),
+    *with_ranges(with_defaults(MATERIAL_SETTINGS, phi=31.0), c_prime=(0.1, 5.0)),
     Setting("wall_friction", 0.0, "deg", "friction angle delta between soil and the moving wall (0: smooth)", lo=0.0, hi=90.0, hi_open=True),
     Setting("floor", "rough", "", "container floor: rough (no-slip, as in the experiment) or smooth (free-slip)",
             choices=("rough", "smooth")),
     Setting("dx", 0.04, "m", "grid spacing (report: 0.02)", lo=0.005, hi=0.1),
-    Setting("wall_speed", 0.05, "m/s", "speed of the wall into the soil (experiment: 2.7e-4)", lo=0.0, lo_open=True),
+    Setting("wall_speed", 0.05, "m/s", "speed of the wall into the soil (experiment: 2.7e-4)", lo=1e-6, hi=10.0),
     Setting("end_displacement", 0.1, "", "run until S/H reaches this", lo=0.0, hi=0.5, lo_open=True),
     Setting("depth", 0.5, "m", "soil depth H", lo=0.05, hi=5.0),
     Setting("length", 2.0, "m", "container length", lo=0.1, hi=20.0),

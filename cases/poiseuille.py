@@ -37,7 +37,7 @@ SETTINGS = (
     Setting("density", 1000.0, "kg/m^3", "fluid density rho", lo=0, lo_open=True),
     Setting("end_time", 100.0, "s", "simulated time (h^2/nu = 100 s at the defaults)", lo=0, lo_open=True),
     Setting("output_interval", 5.0, "s", "time between outputs", lo=0, lo_open=True),
-    Setting("dt", 0.0, "s", "fixed step (0: adaptive, CFL and viscous limit)", lo=0),
+    Setting("dt", 0.0, "s", "largest time step; the CFL and viscous limits apply below it (0: those alone)", lo=0),
     Setting("cfl", 0.5, "", "fraction of the stable step", lo=0, hi=1, lo_open=True),
 )
 

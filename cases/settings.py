@@ -77,3 +77,13 @@ def with_defaults(settings: tuple, **defaults) -> tuple:
     if unknown:
         raise KeyError(f"no such settings: {sorted(unknown)}")
     return tuple(replace(s, default=defaults[s.name]) if s.name in defaults else s for s in settings)
+
+
+def with_ranges(settings: tuple, **ranges) -> tuple:
+    """The settings with some valid ranges replaced, name=(lo, hi) with closed ends: a case whose
+    tested range differs from the shared one (tests/test_extremes.py)."""
+    unknown = set(ranges) - {s.name for s in settings}
+    if unknown:
+        raise KeyError(f"no such settings: {sorted(unknown)}")
+    return tuple(replace(s, lo=ranges[s.name][0], hi=ranges[s.name][1], lo_open=False, hi_open=False)
+                 if s.name in ranges else s for s in settings)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from cases.settings import Setting
 from solids.material import N_RULES, STRESS_MODELS, GranularMaterial
+from twophase.errors import InputError
 
 G = 9.81  # m/s^2
 L_REF = 1.0  # m, the length scale of the critical-pressure scale C = c' rho_s g L (report eq. 5)
@@ -16,10 +17,10 @@ L_REF = 1.0  # m, the length scale of the critical-pressure scale C = c' rho_s g
 #: The granular material (solids.material.GranularMaterial).
 MATERIAL_SETTINGS = (
     Setting("model", "srivastava-sundaresan", "", "frictional stress model", choices=STRESS_MODELS),
-    Setting("n", 5.0, "", "envelope exponent n of report eq. 6-7", lo=1.0, lo_open=True),
+    Setting("n", 5.0, "", "envelope exponent n of report eq. 6-7", lo=1.0, hi=50.0, lo_open=True),
     Setting("n_rule", "fixed", "", "how n varies: one n, MFIX's rule, or n dilating and 1.03 compacting",
             choices=N_RULES),
-    Setting("c_prime", 0.5, "", "stiffness c' in C = c' rho_s g L, L = 1 m", lo=0.0, lo_open=True),
+    Setting("c_prime", 0.5, "", "stiffness c' in C = c' rho_s g L, L = 1 m", lo=1e-3, hi=5.0),
     Setting("phi", 30.0, "deg", "angle of internal friction", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("density", 3000.0, "kg/m^3", "density rho_s of the solid material", lo=0.0, lo_open=True),
     Setting("nu_min", 0.4, "", "solids fraction below which the material carries no stress", lo=0.0, hi=1.0,
@@ -30,7 +31,7 @@ MATERIAL_SETTINGS = (
 #: The time step, the particles and the momentum solver (docs/solver-consistency.md: what the
 #: step and the tolerance do to each case's result).
 STEP_SETTINGS = (
-    Setting("dt", 0.0, "s", "fixed time step (0: adaptive CFL step)", lo=0.0),
+    Setting("dt", 0.0, "s", "largest time step; the CFL step applies below it (0: the CFL step)", lo=0.0),
     Setting("cfl", 0.5, "", "CFL number of the adaptive step", lo=0.0, hi=1.0, lo_open=True),
     Setting("particles_per_cell", 2, "", "particles per cell side", lo=1, hi=6),
     Setting("solver", "alg2", "", "momentum solver: alg2 (augmented Lagrangian) or newton (multipliers with a "
@@ -46,8 +47,11 @@ SPACING_TOLERANCE = 0.02
 
 
 def granular_material(settings: dict) -> GranularMaterial:
-    """The material the MATERIAL_SETTINGS of ``settings`` describe."""
+    """The material the MATERIAL_SETTINGS of ``settings`` describe; refuses an initial packing
+    ``nu0`` (where the case has one) at or above nu_max."""
     s = settings
+    if "nu0" in s and not s["nu0"] < s["nu_max"]:
+        raise InputError(f"setting nu0 = {s['nu0']!r} is out of range: valid 0 < nu0 < nu_max = {s['nu_max']!r}")
     return GranularMaterial(density=s["density"], phi_deg=s["phi"], stress_model=s["model"], n=s["n"],
                             n_rule=s["n_rule"], nu_min=s["nu_min"], nu_max=s["nu_max"],
                             C=s["c_prime"] * s["density"] * G * L_REF)

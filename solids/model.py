@@ -127,6 +127,10 @@ class SolidsModel:
                 raise InputError(f"boundaries.{side}.kind = {kind!r} is not a solids wall: use free-slip, no-slip, "
                                  "friction or outflow")
         self.outflow = Outflow(self.grid, scene.boundaries)  # openings, discharged mass
+        for k, block in enumerate(scene.blocks):
+            if not block.nu < self.material.nu_max:
+                raise InputError(f"blocks[{k}].nu = {block.nu!r} is out of range: valid 0 < nu < solids.nu_max = "
+                                 f"{self.material.nu_max!r}")
         if particles is None:
             parts = [seed_block(b, self.grid.dx, scene.particles_per_cell, self.material.density) for b in scene.blocks]
             particles = Particles.empty()

@@ -154,7 +154,8 @@ class Block:
 
 @dataclass(frozen=True)
 class TimeControl:
-    """end_time (s); dt (s) fixed step, or 0 for the adaptive step limited by cfl; output_interval (s)
+    """end_time (s); dt (s) the largest step, or 0 for the model's stable step alone (a step is never
+    longer than the model's stable step, limited by cfl); output_interval (s)
     between outputs; checkpoint_interval (s), 0 for none; seed of any random choice."""
 
     end_time: float = 1.0
