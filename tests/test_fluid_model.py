@@ -1,8 +1,5 @@
 """The fluid model as a twophase Model: contract, exact restart, step limits, isolation, input checks."""
 import ast
-import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -79,22 +76,6 @@ def test_fluid_package_imports_only_twophase():
                 continue
             for name in names:
                 assert name.split(".")[0] in allowed, f"{path.name} imports {name}"
-
-
-def test_a_fluid_only_scene_creates_no_particles_and_imports_no_solids():
-    code = (
-        "import sys, json\n"
-        "import cases.taylor_green as c\n"
-        "from cases.settings import resolve\n"
-        "scene, model = c.build(resolve(c.SETTINGS, {'n_cells': 8}))\n"
-        "model.advance(model.stable_dt())\n"
-        "print(json.dumps({'modules': sorted(m for m in sys.modules if m.split('.')[0] in ('solids', 'coupling')),\n"
-        "                  'phases': list(scene.phases),\n"
-        "                  'particles': [a for a in vars(model) if 'particle' in a.lower()]}))\n"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
-    report = json.loads(out.stdout.strip().splitlines()[-1])
-    assert report == {"modules": [], "phases": ["fluid"], "particles": []}
 
 
 @pytest.mark.parametrize("walls, message", [

@@ -3,6 +3,7 @@ kernel that knows no physics by name."""
 from __future__ import annotations
 
 import ast
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -60,3 +61,28 @@ def test_a_scene_file_finds_each_phase_material_through_its_package():
     first, second = out.stdout.strip().splitlines()
     assert first == "solids.material 25.0 fluid.material 0.002"
     assert "solids.stress_model = 'elastic' is not valid" in second and "critical-state" in second
+
+
+
+@pytest.mark.parametrize("case, settings, phases, absent, absent_parts", [
+    ("taylor_green", {"n_cells": 8}, ["fluid"], ("solids", "coupling"), ("particles",)),
+    ("passive_earth_pressure", {"dx": 0.1}, ["solids"], ("fluid", "coupling", "pyamg"), ("pressure_solver", "u_fluid")),
+])
+def test_a_scene_builds_only_its_phases(case, settings, phases, absent, absent_parts):
+    """A case run for a few steps imports nothing of the phases it does not name: a fluid-only
+    scene makes no particles, a dry one allocates no fluid field and solves no pressure equation
+    (pyamg is not even imported)."""
+    code = (
+        "import sys, json\n"
+        f"import cases.{case} as c\n"
+        "from cases.settings import resolve\n"
+        f"scene, model = c.build(resolve(c.SETTINGS, {settings!r}))\n"
+        "for _ in range(3):\n"
+        "    model.advance(model.stable_dt())\n"
+        f"print(json.dumps({{'modules': sorted(m for m in sys.modules if m.split('.')[0] in {absent!r}),\n"
+        "                  'phases': list(scene.phases),\n"
+        f"                  'parts': sorted(a for a in vars(model) if a in {absent_parts!r})}}))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
+    report = json.loads(out.stdout.strip().splitlines()[-1])
+    assert report == {"modules": [], "phases": phases, "parts": []}
