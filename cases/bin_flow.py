@@ -160,6 +160,16 @@ def plot(result, out_dir) -> list[Path]:
     return figs.single_run_figures(result, Path(out_dir))
 
 
+def headline(result) -> tuple[str, float]:
+    """The case's figure for studies (cases/study.py): the steady discharge rate (kg/s per m), or
+    the discharged mass over the run's time where it ended before 60 % had left."""
+    rate, _ = steady_rate(result)
+    if math.isfinite(rate):
+        return "discharge_rate", rate
+    t, m = result.series["time"], result.series["discharged_mass"]
+    return "discharge_rate", float(m[-1] / t[-1]) if t[-1] > 0 else math.nan
+
+
 def run(out=None, progress=True, **settings):
     """Run the case; settings as in SETTINGS (e.g. ``run(model="critical-state", dx=0.02)``)."""
     from cases.runner import run_case

@@ -61,6 +61,16 @@ def cmd_list(args) -> int:
     return 0
 
 
+def cmd_study(args, mode) -> int:
+    from . import study
+
+    table = study.run_study(args.case, study.parse_vary(args.vary), _parse_sets([x for g in args.set for x in g]),
+                            out=args.out, mode=mode, workers=args.workers, scheduler=args.scheduler,
+                            progress=not args.no_progress)
+    print(study.summary(table))
+    return 0
+
+
 def cmd_run(args, parser) -> int:
     from . import registry, runner
 
@@ -141,6 +151,24 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"wall time between checkpoints written between outputs (s; default {CHECKPOINT_WALL:g}, "
                         f"0: at outputs only)")
     p.set_defaults(func=lambda a, _p=p: cmd_run(a, _p))
+
+    for mode, what in (("study", "error of the case's headline figure against the finest run, and the wall "
+                                 "time of each: a table and the Pareto front"),
+                       ("sweep", "the case's headline figure against the varied settings")):
+        p = sub.add_parser(mode, help=f"run a case over a grid of settings: {what.split(':')[0]}",
+                           description=f"Run a case over every combination of the --vary values: {what}. "
+                                       f"Writes DIR/CASE-{mode}.csv, .h5 and .png; running it again resumes.")
+        p.add_argument("case", metavar="CASE")
+        p.add_argument("--vary", action="append", default=[], metavar="NAME=V1,V2,...",
+                       help="a setting and its values, repeatable")
+        p.add_argument("--set", action="append", nargs="+", metavar="KEY=VALUE", default=[],
+                       help="a setting held fixed, repeatable")
+        p.add_argument("--out", metavar="DIR", help=f"folder of the table and the runs (default runs/CASE-{mode})")
+        p.add_argument("--workers", type=int, default=1, help="runs at a time on this machine (default 1)")
+        p.add_argument("--scheduler", metavar="ADDRESS", help="a dask.distributed scheduler (tcp://host:port) to "
+                       "run on instead (pip install 'twophase[distributed]')")
+        p.add_argument("--no-progress", action="store_true", help="no progress bar")
+        p.set_defaults(func=lambda a, _m=mode: cmd_study(a, _m))
 
     p = sub.add_parser("show", help="summarise a run file", description="Summarise a run file: scene, times, "
                        "series ranges, fields, checkpoints.")

@@ -276,6 +276,11 @@ def plot(result, out_dir) -> list[Path]:
     return heap_figures.figures(result, Path(out_dir))
 
 
+def headline(result) -> tuple[str, float]:
+    """The case's figure for studies (cases/study.py): the final slope angle (deg)."""
+    return "slope_angle", float(result.series["slope_angle"][-1])
+
+
 def run(out=None, progress=True, **settings):
     """Run the case; settings as in SETTINGS (e.g. ``run(phi=30, mode="collapse")``). Returns a Result."""
     from cases.runner import run_case

@@ -116,6 +116,11 @@ def plot(result, out_dir) -> list[Path]:
     return [path]
 
 
+def headline(result) -> tuple[str, float]:
+    """The case's figure for studies (cases/study.py): the least u/U on the vertical centre line."""
+    return "min_u_centre", float(result.series["min_u_centre"][-1])
+
+
 def run(out=None, progress=True, **settings):
     """Run the lid-driven cavity; settings by name (n_cells, reynolds, lid_velocity, end_time, ...).
     Writes ``<out>/lid-driven-cavity.h5`` and ``lid-driven-cavity.png``; returns the Result."""

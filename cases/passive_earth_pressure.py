@@ -200,6 +200,11 @@ def plot(result, out_dir) -> list[Path]:
     return figs.single_run_figures(result, Path(out_dir))
 
 
+def headline(result) -> tuple[str, float]:
+    """The case's figure for studies (cases/study.py): Kp over the second half of the run."""
+    return "Kp", steady_kp(result)
+
+
 def run(out=None, progress=True, **settings):
     """Run the case; settings as in SETTINGS (e.g. ``run(c_prime=0.5, dx=0.04)``). Returns a Result."""
     from cases.runner import run_case

@@ -111,6 +111,11 @@ def plot(result, out_dir) -> list[Path]:
     return [path]
 
 
+def headline(result) -> tuple[str, float]:
+    """The case's figure for studies (cases/study.py): the centre speed (m/s) at the end."""
+    return "centre_speed", float(result.series["centre_speed"][-1])
+
+
 def run(out=None, progress=True, **settings):
     """Run the Poiseuille channel; settings by name (n_cells, height, pressure_gradient, viscosity,
     density, end_time, ...). Writes ``<out>/poiseuille.h5`` and ``poiseuille.png``; returns the Result."""

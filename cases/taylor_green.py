@@ -106,6 +106,11 @@ def plot(result, out_dir) -> list[Path]:
     return [path]
 
 
+def headline(result) -> tuple[str, float]:
+    """The case's figure for studies (cases/study.py): the final rms velocity error."""
+    return "velocity_error", float(result.series["velocity_error"][-1])
+
+
 def run(out=None, progress=True, **settings):
     """Run the Taylor-Green vortex; settings by name (n_cells, reynolds, velocity, end_time, ...).
     Writes ``<out>/taylor-green.h5`` and ``taylor-green.png``; returns the Result."""
