@@ -2,8 +2,8 @@
 
 A solids case's settings are its scene's physics and its resolution. The material block and the
 step block below are the same in every solids case (names, units, ranges, defaults, except where a
-case's physics differs: :func:`cases.settings.with_defaults`); the case adds its geometry, its
-walls and its grid spacing.
+case's physics or its tested range differs: :func:`cases.settings.with_defaults`,
+:func:`cases.settings.with_ranges`); the case adds its geometry, its walls and its grid spacing.
 """
 from __future__ import annotations
 
