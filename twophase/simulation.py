@@ -37,7 +37,7 @@ from typing import Callable
 
 import numpy as np
 
-from .errors import BlowUpError
+from .errors import BlowUpError, InputError
 from .model import Model
 from .output import Output
 from .results import Result
@@ -101,7 +101,7 @@ class Simulation:
         self.progress = progress
         self.extra_series = extra_series
         if not (math.isfinite(checkpoint_wall) and checkpoint_wall >= 0):
-            raise ValueError(f"checkpoint_wall = {checkpoint_wall!r} s must be a finite number >= 0")
+            raise InputError(f"checkpoint_wall = {checkpoint_wall!r} is out of range: valid 0 <= checkpoint_wall (s)")
         self.checkpoint_wall = checkpoint_wall
         self._last_checkpoint_wall = _wallclock.perf_counter()
         self.step = 0
