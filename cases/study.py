@@ -13,7 +13,7 @@ tolerance) and draws the error against the wall time with the Pareto front (no o
 cheaper and more accurate); a sweep draws the headline against each varied setting.
 
 The table is ``DIR/CASE-study.csv`` (or ``-sweep``) and the same in ``.h5``, with each run's file
-path. A run that fails is recorded with its message and the others go on. Running the same command
+path; ``.json`` beside it says which settings were varied and which were fixed. A run that fails is recorded with its message and the others go on. Running the same command
 again resumes: runs already in the table are not repeated. Runs go to a local process pool
 (``workers``) or, given a scheduler address, to dask.distributed (the optional extra
 ``distributed``).
@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import csv
 import itertools
+import json
 import math
 import time
 from pathlib import Path
@@ -163,6 +164,7 @@ def run_study(case: str, vary: dict, fixed: dict | None = None, out=None, mode: 
     out.mkdir(parents=True, exist_ok=True)
     table = out / f"{module.NAME}-{mode}.csv"
     names = list(vary)
+    _check_same_study(table.with_suffix(".json"), {"case": module.NAME, "varied": names, "fixed": fixed})
     rows = read_table(table)
     have = {r["key"] for r in rows}
     todo = [p for p in grid if point_key(p) not in have]
@@ -192,6 +194,16 @@ def run_study(case: str, vary: dict, fixed: dict | None = None, out=None, mode: 
     from cases.study_figures import pareto_figure, sweep_figure
     (pareto_figure if mode == "study" else sweep_figure)(rows, names, table.with_suffix(".png"))
     return table
+
+
+def _check_same_study(path: Path, what: dict) -> None:
+    """Record what a table holds beside it; refuse to resume a table made with other fixed settings."""
+    if path.exists():
+        old = json.loads(path.read_text())
+        if old != what:
+            raise InputError(f"{path.with_suffix('.csv')} holds a {old['case']} study of {', '.join(old['varied'])} with "
+                             f"--set {old['fixed'] or 'nothing'}; this one differs: give it another --out")
+    path.write_text(json.dumps(what))
 
 
 def _execute(jobs, workers, scheduler):

@@ -50,6 +50,9 @@ def test_a_study_tables_errors_against_the_finest_run_and_resumes(tmp_path, monk
     again = study.run_study("passive-earth-pressure", {"dx": ["0.1", "0.05"], "cfl": ["0.5", "0.25"]}, QUICK,
                             out=tmp_path, progress=False)
     assert [r["key"] for r in study.read_table(again)] == [r["key"] for r in rows]
+    with pytest.raises(InputError, match="give it another --out"):  # other fixed settings: not the same study
+        study.run_study("passive-earth-pressure", {"dx": ["0.1", "0.05"], "cfl": ["0.5", "0.25"]},
+                        {**QUICK, "c_prime": "0.7"}, out=tmp_path, progress=False)
 
 
 def test_a_failed_run_is_recorded_and_the_sweep_goes_on(tmp_path, monkeypatch):
