@@ -133,7 +133,6 @@ SETTINGS = (
             "packing (nu_min + nu_max)/2)", lo=0.0, hi=1.0, hi_open=True),
     Setting("loaded_edge", False, "", "at the surface, strain rates from stress-carrying neighbours only (solids/strain_rate_operator.py)"),
     Setting("full_cell_fill", 0.5, "", "share of a cell its particles must fill to have their own packing, and to carry stress", lo=0.5, hi=1.0),
-    Setting("rest_on_floor", False, "", "grains closer to the no-slip floor than half their spacing do not move into it"),
     Setting("loaded_transfer", False, "", "a stress-carrying particle takes its velocity from stress-carrying faces only"),
     Setting("floor_friction", 30.0, "deg", "floor friction angle (floor = friction)", lo=0.0, hi=90.0, lo_open=True, hi_open=True),
     Setting("dx", 0.025, "m", "grid spacing", lo=0.005, hi=0.1),
@@ -210,7 +209,7 @@ def build(settings: dict):
                         dilate_to_critical_state=s["dilate_to_critical_state"],
                         deposit_packing=s["deposit_packing"] or None, loaded_edge=s["loaded_edge"],
                         full_cell_fill=s["full_cell_fill"], particles=particles,
-                        rest_on_no_slip=s["rest_on_floor"], loaded_transfer=s["loaded_transfer"])
+                        loaded_transfer=s["loaded_transfer"])
     return scene, model
 
 

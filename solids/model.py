@@ -41,7 +41,7 @@ from .transfers import (fill_ghosts, grid_to_loaded_particles, grid_to_particles
 from .spacing import compact_loose, displace_particles, spacing_displacement
 from .velocity_memory import advected_velocity
 from .walls import (SIDES, clamp_particles, face_walls, friction_faces, ghost_sign, hold_unstressed_at_no_slip,
-                    prescribed_faces, rest_on_no_slip, wall_velocities)
+                    prescribed_faces, wall_velocities)
 
 FULL_CELL_FILL = 0.5  # default: a cell whose particles fill at least this share of it counts as full
 MIN_FULL_CELL_FILL = 0.5  # below it a deposit freezes as a skeleton (the docstring of SolidsModel)
@@ -78,8 +78,6 @@ class SolidsModel:
     particles standing apart (measured in gentle heap pours: at 0.25 the particles' bulk volumes
     fill 0.28-0.53 of the heap, at 0.1 0.30, at 0.5 0.76-0.97; docs/heap.md), whose
     mass fraction is far below the packing that carries its stress.
-    rest_on_no_slip: a grain closer to a no-slip wall than half its lattice spacing does not move into
-    it, and drops the affine gradient of that component (walls.rest_on_no_slip); off (default).
     loaded_transfer: a particle of a stress-carrying cell takes its velocity from the faces of
     stress-carrying cells only (transfers.grid_to_loaded_particles); off (default), from all faces.
     Both are opt-in settings of the heap case, measured in docs/heap.md.
@@ -92,7 +90,7 @@ class SolidsModel:
     def __init__(self, scene, penalty=10.0, tol=1e-4, max_iterations=10000, particles: Particles | None = None,
                  feed=None, cap_at_cell_packing=False, spacing_tolerance=None, hold_at_no_slip=False,
                  dilate_to_critical_state=False, deposit_packing=None, loaded_edge=False,
-                 full_cell_fill=FULL_CELL_FILL, rest_on_no_slip=False, loaded_transfer=False, velocity_memory=False,
+                 full_cell_fill=FULL_CELL_FILL, loaded_transfer=False, velocity_memory=False,
                  method="alg2"):
         self.scene = scene
         if not MIN_FULL_CELL_FILL <= full_cell_fill <= 1.0:
@@ -107,7 +105,6 @@ class SolidsModel:
         self.deposit_packing = deposit_packing  # None: (nu_min + nu_max)/2
         self.dilate_to_critical_state = dilate_to_critical_state  # dilation ends at nu_c(p), not nu_min
         self.hold_at_no_slip = hold_at_no_slip  # stress-free material moves with a no-slip wall it touches
-        self.rest_on_no_slip = rest_on_no_slip  # grains touching a no-slip wall do not move into it
         self.loaded_transfer = loaded_transfer  # particles of stressed cells read the loaded faces only
         self.spacing_tolerance = spacing_tolerance  # None: off; else the overlap solids/spacing.py leaves alone
         self.cap_at_cell_packing = cap_at_cell_packing  # see solids/compaction.py
@@ -347,9 +344,6 @@ class SolidsModel:
         if self.loaded_transfer:  # a particle of a stress-carrying cell moves with the loaded faces (transfers.py)
             grid_to_loaded_particles(P.x, P.y, stressed, u_pad, v_pad, *loaded_face_masks(cell_active), g.dx,
                                      P.u, P.v, P.cu, P.cv)
-        if self.rest_on_no_slip:  # grains touching a no-slip wall do not move into it (walls.py)
-            rest_on_no_slip(P.x, P.y, P.u, P.v, P.cu, P.cv, g, self.offsets, self.signs, vel,
-                            0.5 * g.dx / self.scene.particles_per_cell)
         # continuity on the particles with the divergence the momentum step solved for (stage 5b)
         self.particle_divergence = particle_divergence(P, ug, vg, cell_active, stressed, g.dx)
         nu_floor = None

@@ -194,29 +194,3 @@ def hold_unstressed_at_no_slip(u, v, cell_active, signs, velocities):
         else:
             active, faces = cell_active[k, :], v[k, 1:-1]
         faces[~(active[:-1] | active[1:])] = velocities[side][1]
-
-
-def rest_on_no_slip(x, y, u, v, cu, cv, grid, offsets, signs, velocities, reach):
-    """Grains touching a no-slip wall do not move into it (in place, particle arrays).
-
-    A particle closer to the wall than ``reach`` (m; half its lattice spacing, the grain's radius)
-    rests on it: its velocity component along the wall's normal does not point into the wall, and
-    the affine gradient of that component (APIC, solids/transfers.py) is dropped, as in PIC. Without
-    it a light face over a stress-free cell at the wall, holding only the B-spline tails of grains
-    lying on the wall, falls freely step after step, kept up by the grains' affine gradient alone
-    (particle -> grid -> particle returns it unchanged), and the grains it drags are pressed onto the
-    wall (measured at the toe of a gentle heap pour, dx 0.0125: grains at y = 0 with
-    dv/dy = -22 1/s under a face falling at 0.45 m/s)."""
-    lo_x, hi_x, lo_y, hi_y = wall_positions(grid, offsets)
-    rules = {"left": (u, cu, x, lo_x, 1.0), "right": (u, cu, x, hi_x, -1.0),
-             "bottom": (v, cv, y, lo_y, 1.0), "top": (v, cv, y, hi_y, -1.0)}
-    for side, (w, c, pos, at, inward) in rules.items():
-        if signs[side] != -1.0:  # not a no-slip wall: its grains are not looked at
-            continue
-        touching = pos < at + reach if inward > 0 else pos > at - reach  # within reach of the wall
-        if not touching.any():
-            continue
-        wall = inward * velocities[side][0]  # the wall's normal velocity component (m/s)
-        w[touching] = np.maximum(w[touching], wall) if inward > 0 else np.minimum(w[touching], wall)
-        c[touching] = 0.0
-
