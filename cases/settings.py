@@ -73,17 +73,19 @@ def resolve(settings: tuple, given: dict) -> dict:
 
 def with_defaults(settings: tuple, **defaults) -> tuple:
     """The settings with some defaults replaced (a case whose physics differs from the shared default)."""
-    unknown = set(defaults) - {s.name for s in settings}
-    if unknown:
-        raise KeyError(f"no such settings: {sorted(unknown)}")
-    return tuple(replace(s, default=defaults[s.name]) if s.name in defaults else s for s in settings)
+    return _replaced(settings, {k: {"default": v} for k, v in defaults.items()})
 
 
 def with_ranges(settings: tuple, **ranges) -> tuple:
     """The settings with some valid ranges replaced, name=(lo, hi) with closed ends: a case whose
     tested range differs from the shared one (tests/test_extremes.py)."""
-    unknown = set(ranges) - {s.name for s in settings}
+    return _replaced(settings, {k: {"lo": lo, "hi": hi, "lo_open": False, "hi_open": False}
+                                for k, (lo, hi) in ranges.items()})
+
+
+def _replaced(settings: tuple, changes: dict) -> tuple:
+    """The settings with the fields of the named ones changed; an unknown name raises KeyError."""
+    unknown = set(changes) - {s.name for s in settings}
     if unknown:
         raise KeyError(f"no such settings: {sorted(unknown)}")
-    return tuple(replace(s, lo=ranges[s.name][0], hi=ranges[s.name][1], lo_open=False, hi_open=False)
-                 if s.name in ranges else s for s in settings)
+    return tuple(replace(s, **changes[s.name]) if s.name in changes else s for s in settings)

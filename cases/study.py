@@ -184,13 +184,10 @@ def run_study(case: str, vary: dict, fixed: dict | None = None, out=None, mode: 
 
     try:
         for p, row in zip(todo, _execute(jobs, workers, scheduler)):
-            finish(p, row)
+            finish(p, row)  # the table is written after every run, so a killed study resumes
     finally:
         if bar is not None:
             bar.close()
-    if mode == "study":
-        add_errors(rows, names)
-    write_table(table, rows, names, ("error", "reference") if mode == "study" else ())
     from cases.study_figures import pareto_figure, sweep_figure
     (pareto_figure if mode == "study" else sweep_figure)(rows, names, table.with_suffix(".png"))
     return table

@@ -326,9 +326,12 @@ class Simulation:
         k = self.output.write_output(series, fields)
         self.last_dt = 0.0
         self._iterations, self._residual = 0, 0.0
-        state = {name: np.array(v, copy=True) for name, v in model.get_state().items()}
-        self._good = (t, self.step, k + 1, state, _rng_state(model), self.loop_record())
+        self._good = (t, self.step, k + 1, self._state_copy(), _rng_state(model), self.loop_record())
         self._good_saved = False
+
+    def _state_copy(self) -> dict:
+        """The model's state, copied (the model goes on changing its arrays)."""
+        return {name: np.array(v, copy=True) for name, v in self.model.get_state().items()}
 
     def _checkpoint_good(self) -> int:
         """Store the state of the last output."""
@@ -340,8 +343,7 @@ class Simulation:
     def _checkpoint_now(self) -> int:
         """Store the state after the step just taken (between outputs)."""
         model = self.model
-        state = {name: np.array(v, copy=True) for name, v in model.get_state().items()}
-        k = self.output.write_checkpoint(float(model.time), self.step, self.output.n_outputs, state,
+        k = self.output.write_checkpoint(float(model.time), self.step, self.output.n_outputs, self._state_copy(),
                                          _rng_state(model), self.loop_record())
         self._last_checkpoint_wall = _wallclock.perf_counter()
         return k
