@@ -65,13 +65,15 @@ class SolidsModel:
     tol, max_iterations: the stopping rule of the momentum solve (momentum_solve.PlasticMomentumSolver);
     method: the momentum solver, "alg2" or "newton" (solids/momentum_solve.py, solids/augmented_newton.py);
     particles: the initial particles (None: seeded from scene.blocks at scene.particles_per_cell);
-    feed: a solids.feed.Feed, the source of new particles (None: none).
+    feed: a solids.feed.Feed, the source of new particles (None: none);
+    exchange: the momentum exchange with a liquid around the grains (solids/exchange.py; None: dry).
     The method is the same in every scene; its stages are in the module docstring.
     """
 
     def __init__(self, scene, penalty=10.0, tol=1e-4, max_iterations=10000, method="alg2",
-                 particles: Particles | None = None, feed=None):
+                 particles: Particles | None = None, feed=None, exchange=None):
         self.scene = scene
+        self.exchange = exchange  # solids.exchange.MomentumExchange with a second phase, or None (dry)
         self.feed = feed  # a solids.feed.Feed (or None): the only source of new particles
         self.carried_velocity = None  # (u, v, had_mass_u, had_mass_v, dt) of the last solve (None before it)
         self._status = NO_SOLVE  # how the last advance()'s momentum solves ended
@@ -142,6 +144,8 @@ class SolidsModel:
         for Un, Ut in wall_velocities(self.scene.boundaries, self.time).values():
             vmax = max(vmax, abs(Un), abs(Ut))
         gabs = float(np.hypot(*self.gravity))
+        if self.exchange is not None:  # in a liquid the drag, not free fall, bounds the grains' speed
+            vmax, gabs = max(vmax, self.exchange.speed_bound()), 0.0
         if gabs > 0:
             dt = (-vmax + math.sqrt(vmax * vmax + 4 * gabs * cfl * dx)) / (2 * gabs)
         else:
@@ -217,6 +221,8 @@ class SolidsModel:
             P = self.particles
             bad = ~np.isfinite(P.x) | ~np.isfinite(P.u) | ~np.isfinite(P.v) | (P.nu >= nu_max)
             if not bad.any():
+                if self.exchange is not None:
+                    self.exchange.accept()
                 self.time += dt
                 self.step_count += 1
                 if self.feed is not None:
@@ -271,15 +277,25 @@ class SolidsModel:
         p_c[self.outflow.free_points] = 0.0  # the line of an opening is a free surface
         rho_b = mat.density * mat.nu_max
         r = self.penalty * rho_b * g.dx ** 2 / dt
-        vscale = float(np.hypot(*self.gravity)) * dt + max(max(abs(a), abs(b)) for a, b in vel.values())
+        wall_speed = max(max(abs(a), abs(b)) for a, b in vel.values())
+        vscale = float(np.hypot(*self.gravity)) * dt + wall_speed
         floor = FRINGE_MASS_FRACTION * mat.density * mat.nu_min * g.cell_volume
-        u, stats, solved = self.solver.solve(mass, u_star, fixed, u_fixed, p_c, e0, dt, r, friction,
+        inertia, target = mass, u_star
+        if self.exchange is not None:
+            # the drag and the liquid's pressure, implicit in the solids velocity (solids/exchange.py);
+            # every grain in a suspension is material, none is a surface fringe
+            inertia, target, rho_scale, v_drag = self.exchange.implicit_terms(self, mass, u_star, fixed, dt)
+            r = self.penalty * rho_scale * g.dx ** 2 / dt
+            vscale, floor = v_drag + wall_speed, 0.0
+        u, stats, solved = self.solver.solve(inertia, target, fixed, u_fixed, p_c, e0, dt, r, friction,
                                              velocity_scale=vscale, mass_floor=floor, kappa_points=kappa)
         # stress-free material touching a no-slip wall moves with it (solids/walls.py)
         hold_unstressed_at_no_slip(u[:op.n_u].reshape(g.nx + 1, g.ny), u[op.n_u:].reshape(g.nx, g.ny + 1),
                                        self.solver.active[:op.n_cells].reshape(g.nx, g.ny), self.signs, vel)
         u = extend_velocity(g, u, solved, ~fixed)  # fringe faces and a few layers of air, from the material
-        react = self.solver.reaction(mass, u, u_star, dt)
+        if self.exchange is not None:
+            self.exchange.after_solve(self, u, dt)
+        react = self.solver.reaction(inertia, u, target, dt)
         self._record_forces(react)
         rate = mass * (u - np.concatenate([self.vel_u.ravel(), self.vel_v.ravel()])) / dt
         self.momentum_rate = (float(rate[:op.n_u].sum()), float(rate[op.n_u:].sum()))  # d(grid momentum)/dt
