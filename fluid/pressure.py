@@ -261,7 +261,7 @@ class PressureSolver:
                 z -= z.mean()
             d = z.copy()
             rz = _dot(r, z)
-            while it < maxiter:
+            while it < maxiter and rz > 0.0:  # rz <= 0: the residual is at the preconditioner's round-off
                 Ad = A @ d
                 alpha = rz / _dot(d, Ad)
                 x += alpha * d
@@ -274,6 +274,8 @@ class PressureSolver:
                 if self.singular:
                     z -= z.mean()
                 rz_new = _dot(r, z)
+                if not rz_new > 0.0:
+                    break
                 d *= rz_new / rz
                 d += z
                 rz = rz_new

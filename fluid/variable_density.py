@@ -159,7 +159,7 @@ class VariableDensityFlow:
             p = np.zeros_like(rhs)
             solver.last_iterations, solver.converged = 0, True
         else:
-            p = solver.solve(rhs, None if p0 is None else p0 - p_bar, rtol=0.0, atol=atol, maxiter=300)
+            p = solver.solve(rhs, None if p0 is None else p0 - p_bar, rtol=1e-10, atol=atol, maxiter=300)
         subtract_gradient_faces(un, vn, p, solver.beta_u, solver.beta_v, dt, g.dx, *solver.codes)
         p = p + p_bar
         self.pressure_solves += 1
