@@ -111,19 +111,36 @@ class LiquidDrag:
         eps = 1.0 - nu
         nu_cells = np.minimum(model.nu, FRACTION_CAP)
         amount = np.where(grains, self.face_values(nu_cells, lambda a, b: 0.5 * (a + b)), 0.0)
-        # 1. the mixture's volume flux, with the frictional force of the last step
+        slip = np.abs(self.liquid_velocity - self.solids_velocity)
+        beta = np.zeros_like(nu)
+        beta[grains] = self.drag(nu[grains], slip[grains], self.d, self.rho_f, self.mu)
+        # 1. the mixture's volume flux: D q = R - grad p per face, with
+        #    where the grains carry no stress: the summed momenta, D = rho_mix/dt, R = rho_mix (q^n/dt + g);
+        #    on a face of a cell whose skeleton carried stress in the last step: the liquid's momentum
+        #    through that skeleton at its last velocity u_s^n (Darcy with the liquid's inertia),
+        #    D = rho_f/(eps dt) + beta/eps^2, R = rho_f (nu u_s^n/eps + u_f^n)/dt + beta u_s^n/eps^2 + rho_f g.
+        #    The skeleton's stress then never enters this step: as an explicit force it made the step
+        #    unstable once a bed formed, its response to q being the drag (docs/settling.md).
         rho_mix = self.rho_s * amount + self.rho_f * (1.0 - amount)
+        n_cells = self.grid.nx * self.grid.ny
+        active = getattr(model.solver, "active", None)  # none before the first solve
+        carried = (np.zeros((self.grid.nx, self.grid.ny)) if active is None else
+                   active[:n_cells].reshape(self.grid.nx, self.grid.ny).astype(np.float64))
+        bed = (self.face_values(carried, np.maximum) > 0) & grains
+        u_s0, u_f0 = self.solids_velocity, self.liquid_velocity
+        D = np.where(bed, self.rho_f / (eps * dt) + beta / eps ** 2, rho_mix / dt)
+        R = np.where(bed, self.rho_f * (nu * u_s0 / eps + u_f0) / dt + beta * u_s0 / eps ** 2 + self.rho_f * self.g_face,
+                     rho_mix * (self.q / dt + self.g_face))
+        rho_eff = D * dt  # the step's "density": D q^n + rho_eff g + f = R
+        force = R - D * self.q - rho_eff * self.g_face
         qu, qv = self._split(self.q)
-        ru, rv = self._split(rho_mix)
-        fu, fv = self._split(self.stress_force / V)
+        ru, rv = self._split(rho_eff)
+        fu, fv = self._split(force)
         rho_cells = self.rho_s * nu_cells + self.rho_f * (1.0 - nu_cells)
         qu, qv, p = self.flow.step(qu, qv, ru, rv, fu, fv, self.gravity, dt, p0=self.pressure, rho_cells=rho_cells,
                                    velocity_scale=self.terminal)
         q = np.concatenate([qu.ravel(), qv.ravel()])
         # 2. the solids' momentum with the drag and the liquid's pressure, per face
-        slip = np.abs(self.liquid_velocity - self.solids_velocity)
-        beta = np.zeros_like(nu)
-        beta[grains] = self.drag(nu[grains], slip[grains], self.d, self.rho_f, self.mu)
         a_s, a_f = self.rho_s * nu / dt, self.rho_f * eps / dt
         u_f_hat = self.liquid_velocity + dt * self.g_face
         A = a_s + (nu * nu * a_f + beta) / eps ** 2
