@@ -28,6 +28,7 @@ CASES = {
     "taylor-green": "cases.taylor_green",
     "poiseuille": "cases.poiseuille",
     "lid-driven-cavity": "cases.lid_driven_cavity",
+    "tailings-settling": "cases.tailings_settling",
 }
 
 _extra: dict[str, ModuleType] = {}
