@@ -65,7 +65,7 @@ class LiquidDrag:
     diameter          d (m); gravity (g_x, g_y) (m/s^2)
     """
 
-    STATE = ("q", "liquid_velocity", "solids_velocity", "stress_force", "pressure")
+    STATE = ("q", "liquid_velocity", "solids_velocity", "stress_force", "pressure", "carried")
 
     def __init__(self, grid, flow, solids_density, liquid, drag, diameter, gravity):
         self.grid, self.flow = grid, flow
@@ -81,6 +81,7 @@ class LiquidDrag:
         self.solids_velocity = np.zeros(n)  # u_s (m/s), as the last momentum solve left it
         self.stress_force = np.zeros(n)  # f_sigma V on each face (N per unit depth)
         self.pressure = np.zeros((grid.nx, grid.ny))  # the liquid pressure at the cells (Pa)
+        self.carried = np.zeros((grid.nx, grid.ny))  # 1 where a cell's skeleton carried stress in the last step
         self.pending = None
         self.pressure_failures = 0
 
@@ -122,11 +123,7 @@ class LiquidDrag:
         #    The skeleton's stress then never enters this step: as an explicit force it made the step
         #    unstable once a bed formed, its response to q being the drag (docs/settling.md).
         rho_mix = self.rho_s * amount + self.rho_f * (1.0 - amount)
-        n_cells = self.grid.nx * self.grid.ny
-        active = getattr(model.solver, "active", None)  # none before the first solve
-        carried = (np.zeros((self.grid.nx, self.grid.ny)) if active is None else
-                   active[:n_cells].reshape(self.grid.nx, self.grid.ny).astype(np.float64))
-        bed = (self.face_values(carried, np.maximum) > 0) & grains
+        bed = (self.face_values(self.carried, np.maximum) > 0) & grains
         u_s0, u_f0 = self.solids_velocity, self.liquid_velocity
         D = np.where(bed, self.rho_f / (eps * dt) + beta / eps ** 2, rho_mix / dt)
         R = np.where(bed, self.rho_f * (nu * u_s0 / eps + u_f0) / dt + beta * u_s0 / eps ** 2 + self.rho_f * self.g_face,
@@ -157,6 +154,8 @@ class LiquidDrag:
         pe = self.pending
         nu, q = pe["nu"], pe["q"]
         pe["solids_velocity"] = u.copy()
+        n_cells = self.grid.nx * self.grid.ny
+        pe["carried"] = model.solver.active[:n_cells].reshape(self.grid.nx, self.grid.ny).astype(np.float64)
         pe["liquid_velocity"] = (q - nu * u) / (1.0 - nu)
         free = ~pe["fixed"] & (nu > 0)
         pe["stress_force"] = np.where(free, pe["inertia"] * (u - pe["target"]) / dt, 0.0)

@@ -1,5 +1,5 @@
 """A solids run continues from a checkpoint to the same final state, bit for bit, in every solids
-case: a checkpoint (at an output, or between outputs after a stretch of wall time) holds everything
+case and the coupled one: a checkpoint (at an output, or between outputs after a stretch of wall time) holds everything
 a step depends on, and so does the time loop's own record."""
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import shutil
 
 import pytest
 
-from cases import bin_flow, heap, passive_earth_pressure
+from cases import bin_flow, heap, passive_earth_pressure, tailings_settling
 from cases.runner import case_series, resolve_settings, run_case
 from runfile_checks import CLI, compare_runs, kill_after_outputs
 from twophase.results import Result
@@ -19,6 +19,8 @@ RUNS = {
     "bin-flow": (bin_flow, {"dx": 0.025, "bin_width": 0.3, "aperture": 0.1, "fill_height": 0.3, "end_time": 0.3,
                             "outputs": 6}),
     "heap": (heap, {"dx": 0.04, "feed_time": 0.4, "settle_time": 0.2, "outputs": 6}),
+    "tailings-settling": (tailings_settling, {"dx": 0.002, "width": 0.006, "headspace": 0.004, "end_time": 400.0,
+                                              "outputs": 8}),
 }
 
 
