@@ -78,11 +78,6 @@ def build(settings: dict):
     return scene, model
 
 
-def row_fraction(model) -> np.ndarray:
-    """The solids volume per cell volume, averaged along each row (from the floor up)."""
-    return model.solids.mass_fraction.mean(axis=0)
-
-
 def material_heights(model) -> tuple[float, float]:
     """(top of the material, top of the bed) (m): the bulk volume m_p/(rho_s nu_p) of all particles,
     and of those in cells that carried stress, over the column's width. The bulk volumes fill the
@@ -118,7 +113,7 @@ def uniaxial_stress_ratio(phi_deg, n) -> float:
     return float(envelope_point(math.pi, phi_deg, n)[0])
 
 
-def static_profile(settings: dict, y, nu_rows, dx):
+def static_profile(settings: dict, nu_rows, dx):
     """The bed at rest: the solids fraction (nu_min + nu_max s)/(1 + s) whose k_u p_c carries the buoyant
     weight of the grains above, s = (rho_s - rho_f) g int_y^top nu dz / (k_u C), with the column's
     own nu(z) in the integral; and that vertical stress (Pa)."""
@@ -166,7 +161,7 @@ def plot(result, out_dir) -> list[Path]:
     b.legend(fontsize=8)
     y = g.y_centres
     nu_end = rows[-1]
-    nu_static, stress_static = static_profile(st, y, nu_end, g.dx)
+    nu_static, stress_static = static_profile(st, nu_end, g.dx)
     syy = -np.asarray(result.field("stress_yy", -1).data).mean(axis=0)
     bed = nu_end > st["nu_min"]
     c.plot(nu_end, y, "o", ms=3, label=r"$\nu$ (model)")

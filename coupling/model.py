@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from fluid.operators import divergence_cell
 from fluid.variable_density import VariableDensityFlow
 from solids.model import SolidsModel
 from twophase.errors import InputError
@@ -75,7 +76,6 @@ class CoupledModel:
     def mixture_divergence(self) -> float:
         """max |div(nu u_s + (1 - nu) u_f)| dt over the cells: the share of a cell's volume the last
         step's fluxes failed to balance (dimensionless)."""
-        from fluid.operators import divergence_cell
         qu, qv = self.exchange.face_fields("q")
         dt = self.solids.last.get("dt", 0.0) if self.solids.last else 0.0
         return float(np.abs(divergence_cell(qu, qv, self.grid.dx)).max() * dt)

@@ -34,7 +34,7 @@ def test_the_floor_of_the_bed_is_packed_as_its_load_requires(column):
     st, dx = column.settings, column.grid.dx
     mf = np.asarray(column.field("mass_fraction").data).mean(axis=0)
     nu = np.asarray(column.field("nu").data).mean(axis=0)
-    static, _ = ts.static_profile(st, column.grid.y_centres, mf, dx)
+    static, _ = ts.static_profile(st, mf, dx)
     assert nu[0] == pytest.approx(static[0], rel=0.01)
 
 
