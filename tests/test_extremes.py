@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from cases import bin_flow, heap, passive_earth_pressure
+from cases import bin_flow, heap, passive_earth_pressure, tailings_settling
 from cases.runner import run_case
 from twophase.errors import InputError
 
@@ -21,6 +21,7 @@ RUNS = {  # coarse, short runs of each solids case
     "heap": (heap, {"dx": 0.04, "feed_time": 0.4, "settle_time": 0.2, "outputs": 2}),
     "collapse": (heap, {"mode": "collapse", "dx": 0.04, "settle_time": 0.2, "outputs": 2}),
 }
+SETTLING = (tailings_settling, {"dx": 0.002, "width": 0.006, "headspace": 0.004, "outputs": 2})
 
 
 def never_tensile_n(phi_deg):
@@ -123,3 +124,18 @@ def test_a_time_step_ten_times_the_stable_one_is_held_to_it(tmp_path):
     assert np.max(capped.series["dt"]) == largest
     for name in ("Kp", "solids_mass", "max_nu"):
         assert np.array_equal(capped.series[name], cfl.series[name]), name
+
+
+@pytest.mark.parametrize("settings", [
+    {"density": 1010.0, "end_time": 2000.0},  # density ratio 1.01
+    {"density": 8000.0, "end_time": 200.0},  # density ratio 8
+    {"diameter": 2e-3, "end_time": 0.05},  # 2 mm grains, Stokes-hindered drag
+    {"diameter": 2e-3, "drag": "wen-yu", "end_time": 0.2},
+    {"nu0": 1e-4, "end_time": 200.0},
+    {"nu0": NU_MAX - 1e-3, "end_time": 200.0},
+], ids=["density-ratio-1.01", "density-ratio-8", "d-2mm", "d-2mm-wen-yu", "nu0-1e-4", "nu0-nu_max-1e-3"])
+def test_the_coupled_column_at_its_edges(tmp_path, settings):
+    """The coupled case at the issue's extremes it runs (d = 5 um is open: docs/settling.md)."""
+    module, base = SETTLING
+    res = run_case(module, {**base, **settings}, out=tmp_path, progress=False, plot=False)
+    assert_sound(res, "settling")
