@@ -10,11 +10,11 @@ solids fraction nu and the liquid fraction eps = 1 - nu:
 beta from a drag law (coupling/drag.py), f_sigma the frictional stress's force (solids/). The step
 splits them in two, each exact where the other is still:
 
-1. The mixture's volume flux q, from the sum of the two momentum equations (the drag cancels):
-   rho_mix (q - q^n)/dt = -grad p + mu lap q + rho_mix g + f_sigma, div q = 0, with the frictional
-   force of the last step (fluid/variable_density.py: implicit viscosity and restoring buoyancy,
-   projection with 1/rho_mix).
-   p is the liquid pressure.
+1. The mixture's volume flux q and the liquid pressure p (fluid/variable_density.py: implicit
+   viscosity and restoring buoyancy, a projection): where the grains carry no stress from the sum of
+   the two momentum equations (the drag cancels), rho_mix (q - q^n)/dt = -grad p + mu lap q + rho_mix g;
+   on the faces of cells whose skeleton carried stress in the last step from the liquid's momentum
+   through the skeleton at its last velocity (Darcy with inertia; implicit_terms gives D and R).
 2. With q known the liquid velocity is u_f = (q - nu u_s)/eps on each face, and the liquid's
    momentum gives the pressure gradient there; put into the solids' equation it leaves one linear
    relation per face,
@@ -65,7 +65,7 @@ class LiquidDrag:
     diameter          d (m); gravity (g_x, g_y) (m/s^2)
     """
 
-    STATE = ("q", "liquid_velocity", "solids_velocity", "stress_force", "pressure", "carried")
+    STATE = ("q", "liquid_velocity", "solids_velocity", "pressure", "carried")
 
     def __init__(self, grid, flow, solids_density, liquid, drag, diameter, gravity):
         self.grid, self.flow = grid, flow
@@ -79,7 +79,6 @@ class LiquidDrag:
         self.q = np.zeros(n)  # the mixture's volume flux on the faces (m/s)
         self.liquid_velocity = np.zeros(n)  # u_f (m/s)
         self.solids_velocity = np.zeros(n)  # u_s (m/s), as the last momentum solve left it
-        self.stress_force = np.zeros(n)  # f_sigma V on each face (N per unit depth)
         self.pressure = np.zeros((grid.nx, grid.ny))  # the liquid pressure at the cells (Pa)
         self.carried = np.zeros((grid.nx, grid.ny))  # 1 where a cell's skeleton carried stress in the last step
         self.pending = None
@@ -145,7 +144,7 @@ class LiquidDrag:
                           / np.where(grains, A, 1.0), u_star)
         # the face's grains at their packing: their mass times the ratio of A to their own inertia a_s
         inertia = np.where(grains, mass * A / np.where(grains, a_s, 1.0), mass)
-        self.pending = {"q": q, "pressure": p, "nu": amount, "inertia": inertia, "target": target, "fixed": fixed,
+        self.pending = {"q": q, "pressure": p, "nu": amount,
                         "pressure_converged": self.flow.pressure_converged}
         rho_scale = float((inertia / V).max()) if inertia.size else self.rho_s
         return inertia, target, max(rho_scale, self.rho_s), self.speed_bound()
@@ -157,8 +156,6 @@ class LiquidDrag:
         n_cells = self.grid.nx * self.grid.ny
         pe["carried"] = model.solver.active[:n_cells].reshape(self.grid.nx, self.grid.ny).astype(np.float64)
         pe["liquid_velocity"] = (q - nu * u) / (1.0 - nu)
-        free = ~pe["fixed"] & (nu > 0)
-        pe["stress_force"] = np.where(free, pe["inertia"] * (u - pe["target"]) / dt, 0.0)
 
     def accept(self):
         pe = self.pending

@@ -2,8 +2,9 @@
 
 One step (coupling/liquid_drag.py gives the equations):
 
-1. the mixture's volume flux q and the liquid pressure p from the summed momentum equations
-   (fluid/variable_density.py), with the frictional force of the last step;
+1. the mixture's volume flux q and the liquid pressure p (fluid/variable_density.py), from the
+   summed momentum equations where the grains carry no stress and from the liquid's flow through
+   the skeleton where they did in the last step;
 2. the solids step of solids/model.py, its momentum solve with the drag and the liquid's pressure
    implicit (solids/exchange.py); where nu < nu_min the grains carry no stress and settle under drag
    alone, where they are packed beyond it the frictional stress of report eq. 5-7 carries the bed;
