@@ -1,8 +1,8 @@
 """Case tailings-settling: a batch column of tailings settling in water onto a consolidating bed.
 
 A closed column of height H and width W holds a uniform suspension at solids fraction nu0 under a
-headspace of clear liquid (coupled mode, coupling/model.py). Below nu_min the grains carry no stress and settle under drag,
-the suspension's top falling at Richardson & Zaki's u_t (1 - nu0)^n (Kynch 1952: the shock over
+headspace of clear liquid (coupled mode, coupling/model.py). Below nu_min the grains carry no
+stress and settle under drag, the suspension's top falling at Richardson & Zaki's u_t (1 - nu0)^n (Kynch 1952: the shock over
 clear liquid); at the floor the grains pack beyond nu_min into a bed whose skeleton carries its
 buoyant weight through the report's frictional stress (eq. 5-7) and consolidates while the liquid
 is squeezed out of it (Gibson, England & Hussey 1967). Between free-slip walls the bed is in

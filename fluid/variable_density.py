@@ -14,9 +14,10 @@ with the variable coefficient 1/rho:
 buoyancy's restoring response: over a step the flow carries the density, rho^{n+1} = rho^n -
 dt u . grad rho, so the weight rho^{n+1} g on a component k holds -dt g_k (d rho/dx_k) u_k, which
 damps a flow across a stable stratification (g_k d rho/dx_k > 0); taken at the end of the step,
-c = dt max(g_k d rho/dx_k, 0) with the mean stratification along axis k, it keeps the internal waves of a stratified suspension (buoyancy
-frequency sqrt(g |d rho/dz| / rho), ~40 rad/s at a settling interface) stable at steps far longer than
-their period, and lets an unstable stratification overturn at its explicit rate. The viscous term costs no
+c = dt max(g_k d rho/dx_k, 0) with the mean stratification along axis k, it keeps the internal
+waves of a stratified suspension (buoyancy frequency sqrt(g |d rho/dz| / rho), ~40 rad/s at a
+settling interface) stable at steps far longer than their period, and lets an unstable
+stratification overturn at its explicit rate. The viscous term costs no
 step limit: it is implicit, so a run's step is limited by whatever moves through the grid, not by
 dx^2 rho/(4 mu). The momentum's advection is left out: this is the unsteady Stokes equation, the
 regime of the settling suspensions it is built for (docs/settling.md gives their Reynolds numbers).

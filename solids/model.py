@@ -10,7 +10,9 @@
     4. frictional momentum    the implicit rigid-plastic step (solids/momentum_solve.py), with the
                               yield set from p_c(nu) of report eq. 5 at cells and nodes; which points
                               carry stress at an edge: solids/strain_rate_operator.py; stress-free
-                              material touching a no-slip wall moves with it (solids/walls.py)
+                              material touching a no-slip wall moves with it (solids/walls.py); in a
+                              liquid the drag and the liquid's pressure enter it as each face's
+                              inertia and target (solids/exchange.py)
     5. grid -> particles      velocity and APIC gradient; x_p += dt v_p; the packing nu_p by the
                               continuity equation with the bounds of solids/packing.py, a stressed
                               cell's compaction taken by its loosest particles first
@@ -19,7 +21,8 @@
                               are moved apart (solids/spacing.py)
 
 It implements twophase.model.Model. The time step is the particle CFL limit
-(|v|max dt + |g| dt^2 <= cfl dx) and a compaction limit that keeps every nu_p below nu_max through
+(|v|max dt + |g| dt^2 <= cfl dx; in a liquid |v|max dt <= cfl dx with the grains' terminal speed
+counted in |v|max) and a compaction limit that keeps every nu_p below nu_max through
 the continuity equation itself: a step whose predicted compaction would take a particle past a
 fraction of its remaining gap to nu_max is subdivided; a step that still ends at or beyond nu_max is
 undone and retried at a quarter of the step, and after repeated failure the run stops with a
