@@ -18,12 +18,14 @@ front for a bed at nu_min, coupling/kynch.py).
 """
 from __future__ import annotations
 
+import functools
 import math
 import sys
 from pathlib import Path
 
 import numpy as np
 
+from cases.figure_files import save_figure
 from cases.settings import Setting, with_defaults, with_ranges
 from cases.solids_settings import G, MATERIAL_SETTINGS, STEP_SETTINGS, granular_material, solver_options
 from coupling import kynch
@@ -96,9 +98,14 @@ def kynch_speeds(settings: dict) -> tuple[float, float]:
     Richardson-Zaki exponent."""
     s = settings
     u_t = stokes_speed(s["diameter"], s["density"], s["fluid_density"], s["fluid_viscosity"], G)
-    n = s["rz_exponent"]
-    front = kynch.bed_riemann(s["nu0"], s["nu_min"], u_t, n).front_speed if s["nu0"] < s["nu_min"] else 0.0
-    return kynch.interface_speed(s["nu0"], u_t, n), front
+    return _kynch_speeds(s["nu0"], s["nu_min"], u_t, s["rz_exponent"])
+
+
+@functools.lru_cache(maxsize=16)
+def _kynch_speeds(nu0, nu_b, u_t, n):
+    """(top shock, bed front) speeds, once per suspension (extra_series asks at every output)."""
+    front = kynch.bed_riemann(nu0, nu_b, u_t, n).front_speed if nu0 < nu_b else 0.0
+    return kynch.interface_speed(nu0, u_t, n), front
 
 
 def extra_series(model, settings: dict) -> dict:
@@ -175,11 +182,7 @@ def plot(result, out_dir) -> list[Path]:
     c.legend(loc="upper right", fontsize=8)
     c2.legend(loc="center right", fontsize=8)
     c.set_title(f"t = {t[-1]:g} s")
-    fig.tight_layout()
-    path = out_dir / f"{NAME}.png"
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return [path]
+    return [save_figure(fig, out_dir / f"{NAME}.png")]
 
 
 def headline(result) -> tuple[str, float]:

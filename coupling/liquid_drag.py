@@ -37,6 +37,8 @@ import math
 
 import numpy as np
 
+from .drag import stokes_speed
+
 FRACTION_CAP = 0.99  # the face solids fraction is read as at most this, so that eps > 0 on every face
 
 
@@ -45,7 +47,7 @@ def dilute_terminal_speed(drag, d, rho_s, rho_f, mu_f, g):
     rho_f) g nu as nu -> 0, by bisection up to Stokes' speed (every law's drag is at least Stokes')."""
     nu = 1e-9
     weight = (rho_s - rho_f) * g * nu
-    hi = (rho_s - rho_f) * g * d * d / (18.0 * mu_f) / 0.9  # Di Felice's Dallavalle limit is 0.96 of Stokes'
+    hi = stokes_speed(d, rho_s, rho_f, mu_f, g) / 0.9  # Di Felice's Dallavalle limit is 0.96 of Stokes'
     lo = 0.0
     for _ in range(100):
         mid = 0.5 * (lo + hi)
@@ -95,7 +97,7 @@ class LiquidDrag:
         pad_y = np.concatenate([cells[:, :1], cells, cells[:, -1:]], axis=1)
         return np.concatenate([combine(pad_x[1:], pad_x[:-1]).ravel(), combine(pad_y[:, 1:], pad_y[:, :-1]).ravel()])
 
-    def implicit_terms(self, model, mass, u_star, fixed, dt):
+    def implicit_terms(self, model, mass, u_star, dt):
         V = self.grid.dx ** 2
         grains = mass > 0
         # Two fractions per face. The packing of the grains there (the densest of its two cells'
@@ -144,14 +146,14 @@ class LiquidDrag:
                           / np.where(grains, A, 1.0), u_star)
         # the face's grains at their packing: their mass times the ratio of A to their own inertia a_s
         inertia = np.where(grains, mass * A / np.where(grains, a_s, 1.0), mass)
-        self.pending = {"q": q, "pressure": p, "nu": amount,
+        self.pending = {"q": q, "pressure": p, "amount": amount,
                         "pressure_converged": self.flow.pressure_converged}
         rho_scale = float((inertia / V).max()) if inertia.size else self.rho_s
         return inertia, target, max(rho_scale, self.rho_s), self.speed_bound()
 
-    def after_solve(self, model, u, dt):
+    def after_solve(self, model, u):
         pe = self.pending
-        nu, q = pe["nu"], pe["q"]
+        nu, q = pe["amount"], pe["q"]
         pe["solids_velocity"] = u.copy()
         n_cells = self.grid.nx * self.grid.ny
         pe["carried"] = model.solver.active[:n_cells].reshape(self.grid.nx, self.grid.ny).astype(np.float64)

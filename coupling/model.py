@@ -24,7 +24,7 @@ from solids.model import SolidsModel
 from twophase.errors import InputError
 from twophase.model import Field, SolverStatus
 
-from .drag import DRAG_LAWS, drag_law, richardson_zaki
+from .drag import drag_law, richardson_zaki
 from .liquid_drag import LiquidDrag
 
 
@@ -40,11 +40,9 @@ class CoupledModel:
     def __init__(self, scene, drag="richardson-zaki", diameter=1e-4, rz_exponent=4.7, **solids_options):
         if not (scene.has("solids") and scene.has("fluid")):
             raise InputError(f"scene {scene.name!r} must name both phases, solids and fluid, for the coupled model")
-        if drag not in DRAG_LAWS:
-            drag_law(drag)  # the error naming the choices
+        law = drag_law(drag)  # an InputError naming the choices otherwise
         if not diameter > 0:
             raise InputError(f"diameter = {diameter!r} is out of range: valid diameter > 0 m")
-        law = DRAG_LAWS[drag]
         if drag == "richardson-zaki":
             n = float(rz_exponent)
             law = lambda nu, slip, d, rho_f, mu_f: richardson_zaki(nu, slip, d, rho_f, mu_f, n)  # noqa: E731
@@ -56,7 +54,7 @@ class CoupledModel:
         self.exchange = LiquidDrag(grid, self.flow, scene.solids.density, scene.fluid, law, diameter, scene.gravity)
         self.solids = SolidsModel(scene, exchange=self.exchange, **solids_options)
         self.scene, self.grid = scene, grid
-        self.drag_name = drag
+        self._pressure_ok = True  # whether every pressure solve of the last advance() converged
 
     @property
     def time(self):
@@ -72,7 +70,7 @@ class CoupledModel:
 
     def solver_status(self) -> SolverStatus:
         s = self.solids.solver_status()
-        return SolverStatus(s.iterations, s.residual, s.converged and getattr(self, "_pressure_ok", True))
+        return SolverStatus(s.iterations, s.residual, s.converged and self._pressure_ok)
 
     def mixture_divergence(self) -> float:
         """max |div(nu u_s + (1 - nu) u_f)| dt over the cells: the share of a cell's volume the last

@@ -20,13 +20,13 @@ import numpy as np
 
 
 class MomentumExchange(Protocol):
-    def implicit_terms(self, model, mass: np.ndarray, u_star: np.ndarray, fixed: np.ndarray,
+    def implicit_terms(self, model, mass: np.ndarray, u_star: np.ndarray,
                        dt: float) -> tuple[np.ndarray, np.ndarray, float, float]:
         """From the face masses (kg per unit depth) and the velocities after gravity (m/s), return
         (effective mass, effective target velocity, density scale of the penalty (kg/m^3), velocity
         scale of the solve's tolerance (m/s)) for a step of dt (s). Called once per attempted step."""
 
-    def after_solve(self, model, u: np.ndarray, dt: float) -> None:
+    def after_solve(self, model, u: np.ndarray) -> None:
         """The solids' face velocities the momentum solve found (m/s): the second phase's share of
         the step follows from them."""
 

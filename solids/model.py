@@ -287,7 +287,7 @@ class SolidsModel:
         if self.exchange is not None:
             # the drag and the liquid's pressure, implicit in the solids velocity (solids/exchange.py);
             # every grain in a suspension is material, none is a surface fringe
-            inertia, target, rho_scale, v_drag = self.exchange.implicit_terms(self, mass, u_star, fixed, dt)
+            inertia, target, rho_scale, v_drag = self.exchange.implicit_terms(self, mass, u_star, dt)
             r = self.penalty * rho_scale * g.dx ** 2 / dt
             vscale, floor = v_drag + wall_speed, 0.0
         u, stats, solved = self.solver.solve(inertia, target, fixed, u_fixed, p_c, e0, dt, r, friction,
@@ -297,7 +297,7 @@ class SolidsModel:
                                        self.solver.active[:op.n_cells].reshape(g.nx, g.ny), self.signs, vel)
         u = extend_velocity(g, u, solved, ~fixed)  # fringe faces and a few layers of air, from the material
         if self.exchange is not None:
-            self.exchange.after_solve(self, u, dt)
+            self.exchange.after_solve(self, u)
         react = self.solver.reaction(inertia, u, target, dt)
         self._record_forces(react)
         rate = mass * (u - np.concatenate([self.vel_u.ravel(), self.vel_v.ravel()])) / dt

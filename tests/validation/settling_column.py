@@ -22,7 +22,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import gibson_column as gc  # noqa: E402
 
 from cases.runner import case_module, run_case  # noqa: E402
-from cases.tailings_settling import uniaxial_stress_ratio  # noqa: E402
+from cases.solids_settings import G  # noqa: E402
+from cases.tailings_settling import static_profile, uniaxial_stress_ratio  # noqa: E402
 
 
 def main():
@@ -38,14 +39,13 @@ def main():
         wall = time.perf_counter() - t0
         s, st = r.series, r.settings
         t, top = np.asarray(s["time"]), np.asarray(s["interface_height"])
-        g = 9.81
-        u_t = (st["density"] - st["fluid_density"]) * g * st["diameter"] ** 2 / (18 * st["fluid_viscosity"])
         n, nu0 = st["rz_exponent"], st["nu0"]
+        kynch_speed = float(s["interface_speed_kynch"][-1])
         H0 = r.grid.length_y - st["headspace"]
-        straight = (t > 0.1 * H0 / (u_t * (1 - nu0) ** n)) & (top > 0.5 * H0)
+        straight = (t > 0.1 * H0 / kynch_speed) & (top > 0.5 * H0)
         speed = -np.polyfit(t[straight], top[straight], 1)[0]
         k_u = uniaxial_stress_ratio(st["phi"], st["n"])
-        C = st["c_prime"] * st["density"] * g
+        C = st["c_prime"] * st["density"] * G
         nu_min, nu_max = st["nu_min"], st["nu_max"]
 
         def stress(nu):
@@ -66,16 +66,13 @@ def main():
         # the final packing against the static bed in the solids-volume coordinate
         mf = np.asarray(r.field("mass_fraction", -1).data).mean(axis=0)
         nu_rows = np.asarray(r.field("nu", -1).data).mean(axis=0)
-        zeta = np.cumsum(mf * dx) - 0.5 * mf * dx
-        Z = nu0 * H0
-        ratio = (st["density"] - st["fluid_density"]) * g * (Z - zeta) / (k_u * C)
-        static = (nu_min + nu_max * ratio) / (1 + ratio)
+        static, _ = static_profile(st, mf, dx)
         full = mf > 0.9 * nu_rows  # rows the bed fills
         err = np.abs(nu_rows[full] / static[full] - 1)
         print(f"dx = {dx:g} m: {wall:.1f} s wall, {int(s['step'][-1])} steps, "
               f"{int(s['unconverged_steps'][-1])} unconverged, solver iterations per step (largest) "
               f"{np.max(s['solver_iterations']):.0f}")
-        print(f"  interface speed {speed:.4e} m/s, Kynch {u_t * (1 - nu0) ** n:.4e} ({speed / (u_t * (1 - nu0) ** n) - 1:+.2%})")
+        print(f"  interface speed {speed:.4e} m/s, Kynch {kynch_speed:.4e} ({speed / kynch_speed - 1:+.2%})")
         for k in sorted(set(np.searchsorted(t, [60, 120, 180, 240, 300, 600, 1800]).clip(0, len(t) - 1))):
             print(f"  t = {t[k]:6.0f} s: interface {top[k]:.5f} m, Gibson's top {h_g[k]:.5f} m ({top[k] / h_g[k] - 1:+.2%});"
                   f" bed {bed[k]:.5f} m, Gibson's {b_g[k]:.5f} m")
