@@ -56,3 +56,41 @@ def test_crowded_particles_are_spread_without_changing_mass_or_packing():
     assert after < 1.0 + 0.25 * (before - 1.0)  # most of the overlap is gone
     assert np.array_equal(P.mass, mass) and np.array_equal(P.nu, nu)
     assert P.x.min() >= 0 and P.x.max() <= NX * DX and P.y.min() >= 0  # nobody pushed through a wall
+
+
+def test_a_stress_free_over_filled_cell_takes_its_overlap_by_packing_loosest_first():
+    """Rule 4 of solids/packing.py: in an over-filled cell that carries no stress the particles lying
+    in it lose exactly the cell's overlap (F_c - 1 - tolerance) V_cell of bulk volume, the loosest
+    first and none past nu_max; mass, positions and every stressed cell's particles are untouched."""
+    from solids.packing import compact_stress_free_overfill
+    from twophase.grid import StaggeredGrid
+
+    g, nu_max, tol = StaggeredGrid(NX, NY, DX), 0.64, 0.02
+    P = bed(nu=0.401)
+    corner = (P.y < DX) & ((P.x < DX) | (P.x > (NX - 1) * DX)) & (P.x % DX < 0.5 * DX)
+    extra = P.keep(corner)  # half a cell's grains again, pressed into each bottom corner cell
+    extra.y += 0.1 * DX
+    extra.nu[:] = 0.2 + 0.3 * np.arange(extra.count) / extra.count  # of mixed packings, some denser
+    P = P.append(extra)
+    stress_free = np.ones(NX * NY, bool)
+    stress_free[(NX - 1) * NY:] = False  # the right-hand column carries stress
+    F = fill_of(P)
+    ic, jc = g.cell_of(P.x, P.y)
+    cell = ic * NY + jc
+    overlap = excess_fill(F, tol).ravel() * DX * DX
+    held = np.bincount(cell, weights=P.volume(RHO), minlength=NX * NY)
+    x, y, mass, nu = P.x.copy(), P.y.copy(), P.mass.copy(), P.nu.copy()
+    assert (overlap[stress_free] > 0).sum() >= 2 and (overlap[~stress_free] > 0).any()
+
+    assert compact_stress_free_overfill(P, F, g, stress_free, RHO, nu_max, tol) >= 2
+    after = np.bincount(cell, weights=P.volume(RHO), minlength=NX * NY)
+    taken = stress_free & (overlap > 0)
+    assert np.allclose(held[taken] - after[taken], overlap[taken], rtol=1e-10, atol=0.0)
+    assert np.array_equal(after[~taken], held[~taken])  # stressed and tiled cells untouched
+    assert np.array_equal(P.x, x) and np.array_equal(P.y, y) and np.array_equal(P.mass, mass)
+    assert P.nu.max() <= nu_max and np.all(P.nu >= nu)
+    for c in np.flatnonzero(taken):  # loosest first: the packed share up to a common level
+        mine = cell == c
+        raised = P.nu[mine] > nu[mine]
+        assert raised.any() and np.allclose(P.nu[mine][raised], P.nu[mine][raised].max())
+        assert np.all(nu[mine][~raised] >= P.nu[mine][raised].max() - 1e-12)
