@@ -46,7 +46,7 @@ from .particles import Particles, seed_block
 from .strain_rate_operator import StrainRateOperator
 from .stress_constants import stress_constants
 from .transfers import fill_ghosts, grid_to_particles, particles_to_grid
-from .packing import cell_packing, compact_loose, compact_stress_free_overfill, packing_after_step
+from .packing import cell_packing, compact_loose, packing_after_step
 from .spacing import TOLERANCE as SPACING_TOLERANCE
 from .spacing import displace_particles, spacing_displacement
 from .velocity_memory import advected_velocity
@@ -354,9 +354,6 @@ class SolidsModel:
         F = fill()
         if compact_loose(P, F, g.dx, self.material.nu_min, SPACING_TOLERANCE):
             F = fill()  # loose particles took what they could of the overlap by packing
-        stress_free = ~self.solver.active[:self.op.n_cells]
-        if compact_stress_free_overfill(P, F, g, stress_free, rho, self.material.nu_max, SPACING_TOLERANCE):
-            F = fill()  # stress-free over-filled cells took their overlap by packing
         xc = (np.arange(g.nx) + 0.5) * g.dx
         yc = (np.arange(g.ny) + 0.5) * g.dx
         o = self.offsets

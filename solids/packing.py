@@ -13,9 +13,7 @@ At stage 5 of a step (solids/model.py), with the divergence (div v)_p the moment
 
 and at stage 6, in the spacing correction (solids/spacing.py):
 
-3. particles looser than nu_min in over-filled cells pack, at most to nu_min (compact_loose);
-4. in over-filled cells that carried no stress in the step, the overlap is taken by packing the
-   cell's particles, loosest first, at most to nu_max (compact_stress_free_overfill).
+3. particles looser than nu_min in over-filled cells pack, at most to nu_min (compact_loose).
 
 Mass is never touched: only the bulk volume m_p / (rho_s nu_p) is.
 
@@ -53,24 +51,13 @@ nu_max on the floor under the feed). The bound leaves bulk volume the cell's con
 and no particle took; the spacing correction (solids/spacing.py) carries that overlap to the surface.
 
 Rule 3, loose particles in over-filled cells: solids/spacing.py's module docstring.
-
-Rule 4, stress-free over-filled cells. A cell that carried no stress in the step resists no
-compaction (its pressure is zero), so where its particles' bulk volumes overlap, the space they
-hold says their material is denser than their nu_p: the overlap is compaction, and continuity
-takes it where it is. The cell's overlap dV_c = max(F_c - 1 - tolerance, 0) V_cell (solids/
-spacing.py's F_c and tolerance) is taken from its particles, loosest first, by rule 2's water
-level with f = V_held / (V_held - dV_c) (V_held the bulk volume of the particles lying in the cell),
-at most to nu_max. Where such a cell sits on top of a deposit its B-spline packing, weighed with the
-loose cells above, stays below nu_min while its particles arrive at the deposit packing; without
-this rule it stayed stress-free, its overlap grew, and the spacing correction carried it to the
-surface, lifting everything above (docs/settling.md).
 """
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
 
-from .spacing import ROUND_OFF, excess_fill
+from .spacing import ROUND_OFF
 from .transfers import cells_to_particles, fill_ghosts
 
 
@@ -168,21 +155,3 @@ def packing_after_step(P, div, stressed, cell, cell_nu, dt, material):
         new[comp] = compact_loosest_first(cell[comp], P.nu[comp], P.mass[comp], f, mat.density, mat.nu_max,
                                           cell_nu[comp] * f)
     return new
-
-
-def compact_stress_free_overfill(P, fill, grid, stress_free, density, nu_max, tolerance=0.0):
-    """Rule 4 (module docstring): in the over-filled cells that carried no stress (stress_free, per
-    cell, cell index i ny + j), pack the particles lying in each, loosest first, by its overlap
-    max(F_c - 1 - tolerance, 0) V_cell, at most to nu_max. fill: F_c (nx, ny). In place; returns
-    how many cells."""
-    ic, jc = grid.cell_of(P.x, P.y)
-    cell = ic * grid.ny + jc
-    overlap = excess_fill(fill, tolerance).ravel() * grid.cell_volume * stress_free
-    sel = overlap[cell] > 0.0
-    if not sel.any():
-        return 0
-    held = np.bincount(cell[sel], weights=P.volume(density)[sel], minlength=overlap.shape[0])
-    factor = np.where(held > overlap, held / np.maximum(held - overlap, ROUND_OFF * grid.cell_volume), 1.0)
-    cap = np.full(int(sel.sum()), nu_max)
-    P.nu[sel] = compact_loosest_first(cell[sel], P.nu[sel], P.mass[sel], factor[cell[sel]], density, nu_max, cap)
-    return int((overlap > 0.0).sum())
