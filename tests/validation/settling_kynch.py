@@ -72,8 +72,8 @@ def wave_levels(sol):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--nu0", type=float, nargs="+", default=[0.05, 0.1, 0.2, 0.3])
-    ap.add_argument("--dx", type=float, nargs="+", default=[0.001])
+    ap.add_argument("--nu0", type=float, nargs="+", default=[0.05, 0.1, 0.2, 0.3], help="initial solids fractions")
+    ap.add_argument("--dx", type=float, nargs="+", default=[0.001], help="grid spacings (m)")
     ap.add_argument("--end-time", type=float, default=600.0, help="simulated time per run (s)")
     ap.add_argument("--set", nargs="*", default=[], help="further case settings name=value")
     a = ap.parse_args()
