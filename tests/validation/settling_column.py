@@ -26,6 +26,13 @@ from cases.solids_settings import G  # noqa: E402
 from cases.tailings_settling import static_profile, uniaxial_stress_ratio  # noqa: E402
 
 
+def interface_fall_speed(t, top, H0, kynch_speed):
+    """The falling speed (m/s) of the suspension's top over its straight part: after a tenth of the
+    time Kynch's interface takes to cross the column, while above half the initial height H0 (m)."""
+    straight = (t > 0.1 * H0 / kynch_speed) & (top > 0.5 * H0)
+    return -float(np.polyfit(t[straight], top[straight], 1)[0])
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--dx", type=float, nargs="+", default=[0.001, 0.0005])
@@ -42,8 +49,7 @@ def main():
         n, nu0 = st["rz_exponent"], st["nu0"]
         kynch_speed = float(s["interface_speed_kynch"][-1])
         H0 = r.grid.length_y - st["headspace"]
-        straight = (t > 0.1 * H0 / kynch_speed) & (top > 0.5 * H0)
-        speed = -np.polyfit(t[straight], top[straight], 1)[0]
+        speed = interface_fall_speed(t, top, H0, kynch_speed)
         k_u = uniaxial_stress_ratio(st["phi"], st["n"])
         C = st["c_prime"] * st["density"] * G
         nu_min, nu_max = st["nu_min"], st["nu_max"]

@@ -22,13 +22,14 @@ import argparse
 import tempfile
 import time
 
+import twophase  # noqa: F401  (first, before numpy: its one-thread OpenBLAS default)
 import numpy as np
 
 from cases.runner import case_module, run_case
-from cases.tailings_settling import kynch_speeds
 from coupling import kynch
 from coupling.drag import stokes_speed
 from cases.solids_settings import G
+from settling_column import interface_fall_speed
 
 
 def level_height(z, profile, level):
@@ -47,13 +48,6 @@ def level_height(z, profile, level):
 def straight_speed(t, h, keep):
     """The slope (m/s) of h against t over the outputs keep (NaN with fewer than three)."""
     return float(np.polyfit(t[keep], h[keep], 1)[0]) if keep.sum() >= 3 else float("nan")
-
-
-def interface_speed(t, top, H0, kynch_speed):
-    """The falling speed (m/s) of the suspension's top over its straight part (after a tenth of
-    the time it takes to settle the column, above half the initial height)."""
-    straight = (t > 0.1 * H0 / kynch_speed) & (top > 0.5 * H0)
-    return -straight_speed(t, top, straight)
 
 
 def wave_levels(sol):
@@ -89,8 +83,8 @@ def main():
             s, st, g = r.series, r.settings, r.grid
             t = np.asarray(s["time"])
             H0 = g.length_y - st["headspace"]
-            top_speed, _ = kynch_speeds(st)
-            speed = interface_speed(t, np.asarray(s["interface_height"]), H0, top_speed)
+            top_speed = float(s["interface_speed_kynch"][-1])
+            speed = interface_fall_speed(t, np.asarray(s["interface_height"]), H0, top_speed)
             u_t = stokes_speed(st["diameter"], st["density"], st["fluid_density"], st["fluid_viscosity"], G)
             sol = kynch.bed_riemann(nu0, st["nu_min"], u_t, st["rz_exponent"])
             history = r.fields("mass_fraction")
