@@ -240,7 +240,8 @@ class PressureSolver:
               atol: float = 0.0, maxiter: int = 300) -> np.ndarray:
         """p with div(beta grad p) = rhs, by AMG-preconditioned conjugate gradients from p0.
 
-        Stops when ||r||_2 <= max(rtol ||rhs||_2, atol) (rhs made mean-free first when singular).
+        Stops when ||r||_2 <= max(rtol ||rhs||_2, atol) (rhs made mean-free first when singular); starts
+        from p0 only where its residual is below that of 0.
         """
         shape = self.grid.shape("cell")
         A = self.matrix
@@ -250,8 +251,16 @@ class PressureSolver:
         if self.singular:
             self.compatibility_defect = -float(b.mean())
             b = b - b.mean()
-        x = np.zeros_like(b) if p0 is None else np.array(p0, dtype=np.float64).ravel()
-        r = b - A @ x
+        # CG reaches an accuracy relative to its first residual, not to b: a guess farther from the
+        # solution than zero is (a warm start from a step whose pressure had another offset) would put
+        # the tolerance below that floor, so the solve starts from whichever of p0 and 0 is closer.
+        x = np.zeros_like(b)
+        r = b.copy()
+        if p0 is not None:
+            x0 = np.array(p0, dtype=np.float64).ravel()
+            r0 = b - A @ x0
+            if _norm(r0) < _norm(b):
+                x, r = x0, r0
         tol = max(rtol * _norm(b), atol)
         it = 0
         rnorm = _norm(r)

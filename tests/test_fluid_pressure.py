@@ -90,6 +90,27 @@ def test_hierarchy_is_reused_while_beta_is_unchanged_and_rebuilt_when_it_changes
     assert np.linalg.norm(r) < 1e-9 * np.linalg.norm(rhs)
 
 
+
+def test_a_warm_start_farther_than_zero_does_not_stop_the_solve_short():
+    """CG reaches an accuracy relative to its first residual. A column whose lower half is a bed
+    (coefficients 3e5 times smaller, as the buoyancy's restoring term makes them), a small right-hand
+    side, and a guess a pressure offset of order 1 Pa off (a warm start from a step with another
+    hydrostatic part): the solve still meets rtol relative to the right-hand side, as it does from 0."""
+    grid = StaggeredGrid(5, 60, 1e-3)
+    X, Y = grid.coordinates("u")
+    bu = np.where(Y < 0.03, 3e-9, 1e-3)
+    X, Y = grid.coordinates("v")
+    bv = np.where(Y < 0.03, 3e-9, 1e-3)
+    solver = PressureSolver(grid, bu, bv, {s: "neumann" for s in ("left", "right", "bottom", "top")})
+    rhs = 1e-7 * np.random.default_rng(3).standard_normal(grid.shape("cell"))
+    rhs[:, :30] = 0.0                                             # the flow is in the suspension above
+    rhs[:, 30:] -= rhs[:, 30:].mean()
+    far = np.cumsum(np.ones(grid.shape("cell")), axis=1)          # 1 Pa per cell upwards
+    for guess in (None, far):
+        p = solver.solve(rhs, guess, rtol=1e-10)
+        assert solver.converged
+        assert np.linalg.norm(solver.apply(p) - rhs) <= 1e-10 * np.linalg.norm(rhs)
+
 BOXES = {
     "closed": Boundaries(Wall(kind="no-slip"), Wall(kind="free-slip"), Wall(kind="no-slip"),
                          Wall(kind="no-slip", velocity=((0.0, 1.0, 0.0),))),
