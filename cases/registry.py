@@ -29,6 +29,7 @@ CASES = {
     "poiseuille": "cases.poiseuille",
     "lid-driven-cavity": "cases.lid_driven_cavity",
     "tailings-settling": "cases.tailings_settling",
+    "inclined-settling": "cases.inclined_settling",
 }
 
 _extra: dict[str, ModuleType] = {}

@@ -59,6 +59,12 @@ SETTINGS = (
 
 
 def build(settings: dict):
+    return build_column(settings, NAME, (0.0, -G))
+
+
+def build_column(settings: dict, name: str, gravity: tuple):
+    """The closed column of the settings (free-slip walls, the suspension under its headspace) as a
+    scene called ``name`` with gravity (g_x, g_y) (m/s^2) in the column's frame, and its coupled model."""
     s = settings
     dx = s["dx"]
     H, W = dx * max(round(s["height"] / dx), 2), dx * max(round(s["width"] / dx), 1)
@@ -69,7 +75,7 @@ def build(settings: dict):
     material = granular_material(s)
     wall = Wall(kind="free-slip")
     end = s["end_time"]
-    scene = Scene(name=NAME, phases=("solids", "fluid"), domain=Domain(W, H, dx), gravity=(0.0, -G),
+    scene = Scene(name=name, phases=("solids", "fluid"), domain=Domain(W, H, dx), gravity=tuple(gravity),
                   solids=material, fluid=FluidMaterial(s["fluid_density"], s["fluid_viscosity"]),
                   boundaries=Boundaries(wall, wall, wall, wall), blocks=(Block(0.0, W, 0.0, H - s["headspace"], s["nu0"]),),
                   particles_per_cell=s["particles_per_cell"],
