@@ -100,7 +100,7 @@ def plot(result, out_dir) -> list[Path]:
     n_out = len(s["time"])
     picks = sorted({0, n_out // 3, (2 * n_out) // 3, n_out - 1})
     fig, axes = plt.subplots(1, len(picks) + 1, figsize=(2 * len(picks) + 6, 5),
-                             gridspec_kw={"width_ratios": [1] * len(picks) + [3]}, layout="constrained")
+                             gridspec_kw={"width_ratios": [1] * len(picks) + [3]})
     for ax, k in zip(axes, picks):
         mf = np.asarray(result.field("mass_fraction", k).data)
         im = ax.imshow(mf.T, origin="lower", extent=(0, g.length_x, 0, g.length_y), vmin=0,
