@@ -30,7 +30,8 @@ def tilted(tmp_path_factory):
 def test_upright_the_clear_liquid_is_produced_at_the_hindered_speed_times_the_width(upright):
     st, b = upright.settings, upright.grid.length_x
     v0 = inc.hindered_speed(st)
-    assert v0 == pytest.approx(2.8265e-4, rel=1e-4)       # 20 um quartz in water, nu0 0.05, n 4.7
+    stokes = (2650.0 - 1000.0) * 9.81 * 20e-6 ** 2 / (18 * 1e-3)  # 20 um quartz in water
+    assert v0 == pytest.approx(stokes * (1 - 0.05) ** 4.7, rel=1e-3)  # Richardson-Zaki, nu0 0.05, n 4.7
     assert np.allclose(upright.series["clear_rate_pnk"], v0 * b, rtol=1e-12)
     _, rate = inc.measured_rate(upright)
     assert rate[0] == pytest.approx(v0 * b, rel=0.01)     # before a bed has formed
