@@ -84,12 +84,13 @@ def test_sigkill_leaves_a_readable_file_with_every_completed_output(tmp_path):
 
 def test_a_checkpoint_that_does_not_open_is_not_complete(tmp_path):
     """A run killed while writing a checkpoint can leave an entry that h5py cannot open (it gives
-    None for it, seen once in CI under SIGKILL): complete_checkpoints skips it, as it skips an
-    entry without the 'complete' mark, and keeps the finished ones."""
+    None for it, seen once in CI under SIGKILL) or whose attributes do not all read: complete_checkpoints
+    skips it, as it skips an entry without the 'complete' mark, and keeps the finished ones."""
     from twophase.output import complete_checkpoints
     with h5py.File(tmp_path / "f.h5", "w") as f:
         cps = f.create_group("checkpoints")
-        cps.create_group("000000").attrs["complete"] = True
+        cps.create_group("000000").attrs.update({"time": 0.5, "step": 3, "n_outputs": 2, "complete": True})
         cps.create_group("000001")  # begun, not finished
         cps["000002"] = h5py.SoftLink("/nowhere")  # opens as None
+        cps.create_group("000003").attrs["complete"] = True  # its other attributes lost
         assert complete_checkpoints(f) == [0]

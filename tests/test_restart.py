@@ -34,6 +34,31 @@ def test_restart_from_a_checkpoint_is_bit_for_bit(tmp_path, checkpoint):
     assert_xdmf_consistent(again.path)
 
 
+
+def test_a_file_whose_tail_cannot_be_removed_is_rebuilt_and_continues_bit_for_bit(tmp_path, monkeypatch):
+    """A kill during a flush can leave links past the file's recorded end that h5py cannot unlink
+    ("addr overflow", seen under SIGKILL with both cores loaded). Then the part before the
+    checkpoint is copied into a new file, and the continued run is still the uninterrupted one."""
+    import twophase.output as output
+
+    scene, model, _ = heat(**NOISY)
+    full = Simulation(scene, model, tmp_path / "full.h5", progress=False,
+                      extra_series=case_series(heat_case, {})).run()
+    shutil.copy(full.path, tmp_path / "again.h5")
+
+    def broken(f, checkpoint, n_outputs):
+        raise KeyError("Couldn't delete link (addr overflow)")
+
+    monkeypatch.setattr(output, "drop_after", broken)
+    _, fresh, _ = heat(**NOISY)
+    sim = Simulation.restart(tmp_path / "again.h5", fresh, checkpoint=1, progress=False,
+                             extra_series=case_series(heat_case, {}))
+    assert fresh.time == full.checkpoint_times[1]
+    again = sim.run()
+    compare_runs(full, again)
+    assert again.checkpoint_times == full.checkpoint_times
+    assert_xdmf_consistent(again.path)
+
 def test_continue_after_sigkill_matches_the_uninterrupted_run(tmp_path):
     settings = dict(n=8, end_time=4.0, output_interval=0.25, checkpoint_interval=0.5, noise=0.01, pause=0.02)
     cmd = CLI + ["run", "heat-test", "--no-progress", "--out", str(tmp_path)] + \

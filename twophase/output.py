@@ -30,7 +30,9 @@ fields Node-centred). It names only datasets that exist.
 
 Crash safety: the file is flushed after every output and every checkpoint, and the XDMF is rewritten
 atomically (temporary file + rename) after the flush, so a run killed at any moment leaves a file
-with every completed output and an XDMF that names only what is in it.
+with every completed output and an XDMF that names only what is in it. Continuing from a checkpoint
+removes what followed it in place, or, where a kill during a flush left links that cannot be removed,
+copies what it keeps into a new file that replaces the old.
 """
 from __future__ import annotations
 
@@ -165,16 +167,27 @@ class Output:
         except IndexError:
             self.close()
             raise InputError(f"{self.path} has checkpoints 0..{len(done) - 1}, not {checkpoint}") from None
-        cp = read_checkpoint(f, index)
-        for k in list(f["checkpoints"]):
-            if int(k) > index:
-                del f["checkpoints"][k]
-        for name in f["series"]:
-            f["series"][name].resize((cp.n_outputs,))
-        for name in list(f["fields"]):
-            for k in list(f["fields"][name]):
-                if int(k) >= cp.n_outputs:
-                    del f["fields"][name][k]
+        cp = None
+        for index in (reversed(done) if checkpoint == -1 else [index]):  # the last one that reads whole
+            try:
+                cp = read_checkpoint(f, index)
+                break
+            except DAMAGE:
+                continue
+        if cp is None:
+            self.close()
+            raise InputError(f"{self.path}: checkpoint {checkpoint} does not read (the run was killed while writing it)")
+        try:
+            drop_after(f, index, cp.n_outputs)
+        except DAMAGE:
+            # a run killed during a flush can leave links to objects past the file's recorded end:
+            # they cannot be unlinked, so the intact part is copied into a new file that replaces it
+            self.close()
+            rebuilt = self.path.with_name(self.path.name + ".rebuilt")
+            with h5py.File(self.path, "r") as src, h5py.File(rebuilt, "w") as dst:
+                copy_before(src, dst, index, cp.n_outputs)
+            os.replace(rebuilt, self.path)
+            self.file = f = h5py.File(self.path, "a")
         f.attrs["status"] = "running"
         f.attrs["message"] = ""
         self.flush()
@@ -275,18 +288,73 @@ class Output:
         os.replace(tmp, self.xdmf_path)
 
 
+DAMAGE = (KeyError, OSError, RuntimeError, ValueError)  # what h5py raises on a structure a kill broke
+
+
 def complete_checkpoints(f: h5py.File) -> list[int]:
     """Indices of the checkpoints whose writing finished, in order. A checkpoint that a killed run
-    left half-written may not even open (h5py gives None for it): it is not complete."""
+    left half-written may not even open (h5py gives None for it), or its attributes may not read:
+    it is not complete. Where the list of checkpoints itself does not read (a kill during a flush),
+    they are looked up by name in order until one is missing."""
     if "checkpoints" not in f:
         return []
     cps = f["checkpoints"]
+    try:
+        names = list(cps)
+    except DAMAGE:
+        names = []
+        try:
+            while key(len(names)) in cps:
+                names.append(key(len(names)))
+        except DAMAGE:
+            pass
     done = []
-    for k in cps:
-        g = cps.get(k)
-        if isinstance(g, h5py.Group) and g.attrs.get("complete", False):
+    for k in names:
+        try:
+            g = cps.get(k)
+            complete = (isinstance(g, h5py.Group) and bool(g.attrs.get("complete", False))
+                        and all(a in g.attrs for a in ("time", "step", "n_outputs")))
+        except DAMAGE:
+            complete = False
+        if complete:
             done.append(int(k))
     return sorted(done)
+
+
+def drop_after(f: h5py.File, checkpoint: int, n_outputs: int) -> None:
+    """Remove, in place, the checkpoints after ``checkpoint`` and the outputs from ``n_outputs`` on."""
+    for k in list(f["checkpoints"]):
+        if int(k) > checkpoint:
+            del f["checkpoints"][k]
+    for name in f["series"]:
+        f["series"][name].resize((n_outputs,))
+    for name in list(f["fields"]):
+        for k in list(f["fields"][name]):
+            if int(k) >= n_outputs:
+                del f["fields"][name][k]
+
+
+def copy_before(src: h5py.File, dst: h5py.File, checkpoint: int, n_outputs: int) -> None:
+    """Copy into the empty file dst what drop_after keeps of src: its attributes and grid, the first
+    n_outputs outputs and the complete checkpoints up to ``checkpoint``, touching nothing after them."""
+    for k, v in src.attrs.items():
+        dst.attrs[k] = v
+    src.copy(src["grid"], dst, name="grid")
+    series = dst.create_group("series")
+    for name in src["series"]:
+        series.create_dataset(name, data=src["series"][name][:n_outputs], maxshape=(None,), chunks=(256,))
+    fields = dst.create_group("fields")
+    for name in src["fields"]:
+        grp, out = src["fields"][name], fields.create_group(name)
+        for k, v in grp.attrs.items():
+            out.attrs[k] = v
+        for k in range(n_outputs):  # by name: the group's list may be what the kill broke
+            if key(k) in grp:
+                src.copy(grp[key(k)], out, name=key(k))
+    checkpoints = dst.create_group("checkpoints")
+    for k in complete_checkpoints(src):
+        if k <= checkpoint:
+            src.copy(src["checkpoints"][key(k)], checkpoints, name=key(k))
 
 
 def read_checkpoint(f: h5py.File, index: int) -> Checkpoint:
