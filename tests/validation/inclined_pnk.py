@@ -29,6 +29,7 @@ def main():
     ap.add_argument("--dx", type=float, nargs="+", default=[0.0002, 0.0001], help="grid spacings (m)")
     ap.add_argument("--end-time", type=float, default=10.0, help="simulated time per run (s)")
     ap.add_argument("--settle", type=float, default=2.0, help="time left out of the mean (s)")
+    ap.add_argument("--every", type=float, default=0.5, help="time between outputs (s)")
     ap.add_argument("--set", nargs="*", default=[], help="further case settings name=value")
     a = ap.parse_args()
     extra = dict(kv.split("=", 1) for kv in a.set)
@@ -40,7 +41,7 @@ def main():
             t0 = time.perf_counter()
             r = run_case(case_module("inclined-settling"),
                          {"dx": dx, "headspace": 3 * dx, "angle": angle, "end_time": a.end_time,
-                          "outputs": int(round(a.end_time / 0.5)), **extra},
+                          "outputs": int(round(a.end_time / a.every)), **extra},
                          out=tempfile.mkdtemp(), progress=False, plot=False)
             wall = time.perf_counter() - t0
             s = r.series
