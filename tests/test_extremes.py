@@ -139,3 +139,19 @@ def test_the_coupled_column_at_its_edges(tmp_path, settings):
     module, base = SETTLING
     res = run_case(module, {**base, **settings}, out=tmp_path, progress=False, plot=False)
     assert_sound(res, "settling")
+
+
+@pytest.mark.parametrize("angle", [0.0, 89.9])
+def test_the_tilted_channel_at_its_edges(tmp_path, angle):
+    """inclined-settling upright and all but lying flat (its range is 0 <= angle < 90 deg)."""
+    from cases import inclined_settling
+    res = run_case(inclined_settling, {"dx": 0.0002, "headspace": 0.0006, "end_time": 2.0, "outputs": 2,
+                                       "angle": angle}, out=tmp_path, progress=False, plot=False)
+    assert_sound(res, "settling")
+
+
+def test_a_channel_tilted_to_the_horizontal_is_refused():
+    from cases import inclined_settling
+    from cases.settings import resolve
+    with pytest.raises(InputError, match="angle"):
+        resolve(inclined_settling.SETTINGS, {"angle": 90.0})
