@@ -14,7 +14,7 @@ with y_top the suspension's top along the upward-facing wall (x = 0) and y_bed t
 the downward-facing one (x = b, 0 where no bed has formed). For theta = 0 it is v0 b, the column's
 interface speed times its width. docs/inclined-settling.md holds the comparison.
 
-Series besides the column's: ``clear_volume`` (m^2 per metre of depth: the channel's area less the
+Series besides the model's: ``clear_volume`` (m^2 per metre of depth: the channel's area less the
 particles' bulk volume) and ``clear_rate_pnk`` (m^2/s: S from the suspension's present extent).
 """
 from __future__ import annotations
