@@ -113,8 +113,7 @@ def plot(result, out_dir) -> list[Path]:
     tm, rate = measured_rate(result)
     a.plot(tm, rate, "o-", ms=3, label="model: d(clear volume)/dt")
     a.plot(s["time"], s["clear_rate_pnk"], "k-", label="Ponder–Nakamura–Kuroda")
-    a.axhline(hindered_speed(st) * g.length_x * math.cos(math.radians(st["angle"])), color="0.5", ls="--",
-              label=r"$v_0\, b \cos\theta$ (top alone)")
+    a.axhline(pnk_rate(st, g.length_x, 0.0, 0.0), color="0.5", ls="--", label=r"$v_0\, b \cos\theta$ (top alone)")
     a.set_xlabel("t (s)")
     a.set_ylabel(r"clear liquid produced (m$^2$/s per m depth)")
     a.legend(fontsize=8)

@@ -99,12 +99,17 @@ def material_heights(model) -> tuple[float, float]:
     return float(volume.sum()) / width, bed
 
 
+def terminal_speed(settings: dict) -> float:
+    """Stokes' settling speed u_t (m/s) of one of the settings' grains in the liquid."""
+    s = settings
+    return stokes_speed(s["diameter"], s["density"], s["fluid_density"], s["fluid_viscosity"], G)
+
+
 def kynch_speeds(settings: dict) -> tuple[float, float]:
     """Kynch's interface speed and bed-front speed (m/s) for a bed at nu_min, Stokes' u_t and the
     Richardson-Zaki exponent."""
     s = settings
-    u_t = stokes_speed(s["diameter"], s["density"], s["fluid_density"], s["fluid_viscosity"], G)
-    return _kynch_speeds(s["nu0"], s["nu_min"], u_t, s["rz_exponent"])
+    return _kynch_speeds(s["nu0"], s["nu_min"], terminal_speed(s), s["rz_exponent"])
 
 
 @functools.lru_cache(maxsize=16)

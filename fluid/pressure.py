@@ -254,14 +254,15 @@ class PressureSolver:
         # CG reaches an accuracy relative to its first residual, not to b: a guess farther from the
         # solution than zero is (a warm start from a step whose pressure had another offset) would put
         # the tolerance below that floor, so the solve starts from whichever of p0 and 0 is closer.
+        bnorm = _norm(b)
         x = np.zeros_like(b)
         r = b.copy()
         if p0 is not None:
             x0 = np.array(p0, dtype=np.float64).ravel()
             r0 = b - A @ x0
-            if _norm(r0) < _norm(b):
+            if _norm(r0) < bnorm:
                 x, r = x0, r0
-        tol = max(rtol * _norm(b), atol)
+        tol = max(rtol * bnorm, atol)
         it = 0
         rnorm = _norm(r)
         if rnorm > tol:
@@ -291,7 +292,6 @@ class PressureSolver:
         if self.singular:
             x -= x.mean()
         true_r = _norm(b - A @ x)
-        bnorm = _norm(b)
         self.last_iterations = it
         self.last_residual = float(true_r / bnorm) if bnorm > 0 else float(true_r)
         self.converged = bool(rnorm <= tol)

@@ -9,7 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from cases import bin_flow, heap, passive_earth_pressure, tailings_settling
+from cases import bin_flow, heap, inclined_settling, passive_earth_pressure, tailings_settling
+from cases.settings import resolve
 from cases.runner import run_case
 from twophase.errors import InputError
 
@@ -144,14 +145,11 @@ def test_the_coupled_column_at_its_edges(tmp_path, settings):
 @pytest.mark.parametrize("angle", [0.0, 89.9])
 def test_the_tilted_channel_at_its_edges(tmp_path, angle):
     """inclined-settling upright and all but lying flat (its range is 0 <= angle < 90 deg)."""
-    from cases import inclined_settling
     res = run_case(inclined_settling, {"dx": 0.0002, "headspace": 0.0006, "end_time": 2.0, "outputs": 2,
                                        "angle": angle}, out=tmp_path, progress=False, plot=False)
     assert_sound(res, "settling")
 
 
 def test_a_channel_tilted_to_the_horizontal_is_refused():
-    from cases import inclined_settling
-    from cases.settings import resolve
     with pytest.raises(InputError, match="angle"):
         resolve(inclined_settling.SETTINGS, {"angle": 90.0})

@@ -163,37 +163,35 @@ class Output:
             self.close()
             raise InputError(f"{self.path} holds no complete checkpoint to continue from")
         try:
-            index = done[checkpoint]
+            tried = done[::-1] if checkpoint == -1 else [done[checkpoint]]  # default: the last that reads whole
         except IndexError:
             self.close()
             raise InputError(f"{self.path} has checkpoints 0..{len(done) - 1}, not {checkpoint}") from None
-        cp = None
-        for index in (reversed(done) if checkpoint == -1 else [index]):  # the last one that reads whole
-            try:
-                cp = read_checkpoint(f, index)
-                break
-            except DAMAGE:
-                continue
+        index, cp = first_readable(f, tried)
         if cp is None:
             self.close()
             raise InputError(f"{self.path}: checkpoint {checkpoint} does not read (the run was killed while writing it)")
         try:
             drop_after(f, index, cp.n_outputs)
         except DAMAGE:
-            # a run killed during a flush can leave links to objects past the file's recorded end:
-            # they cannot be unlinked, so the intact part is copied into a new file that replaces it
-            self.close()
-            rebuilt = self.path.with_name(self.path.name + ".rebuilt")
-            with h5py.File(self.path, "r") as src, h5py.File(rebuilt, "w") as dst:
-                copy_before(src, dst, index, cp.n_outputs)
-            os.replace(rebuilt, self.path)
-            self.file = f = h5py.File(self.path, "a")
+            self._replace_with_part_before(index, cp.n_outputs)
+            f = self.file
         f.attrs["status"] = "running"
         f.attrs["message"] = ""
         self.flush()
         self._outputs, self._blocks = catalogue(f), {}
         self.write_xdmf()
         return cp
+
+    def _replace_with_part_before(self, checkpoint: int, n_outputs: int) -> None:
+        """A run killed during a flush can leave links to objects past the file's recorded end, which
+        cannot be unlinked: copy what precedes ``checkpoint`` into a new file that replaces this one."""
+        self.close()
+        rebuilt = self.path.with_name(self.path.name + ".rebuilt")
+        with h5py.File(self.path, "r") as src, h5py.File(rebuilt, "w") as dst:
+            copy_before(src, dst, checkpoint, n_outputs)
+        os.replace(rebuilt, self.path)
+        self.file = h5py.File(self.path, "a")
 
     # --- writing ---------------------------------------------------------------------------
     @property
@@ -319,6 +317,17 @@ def complete_checkpoints(f: h5py.File) -> list[int]:
         if complete:
             done.append(int(k))
     return sorted(done)
+
+
+def first_readable(f: h5py.File, indices) -> tuple:
+    """(index, Checkpoint) of the first of the checkpoints ``indices`` that reads whole; (None, None)
+    if none does."""
+    for index in indices:
+        try:
+            return index, read_checkpoint(f, index)
+        except DAMAGE:
+            continue
+    return None, None
 
 
 def drop_after(f: h5py.File, checkpoint: int, n_outputs: int) -> None:

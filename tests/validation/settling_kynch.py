@@ -26,9 +26,8 @@ import twophase  # noqa: F401  (first, before numpy: its one-thread OpenBLAS def
 import numpy as np
 
 from cases.runner import case_module, run_case
+from cases.tailings_settling import terminal_speed
 from coupling import kynch
-from coupling.drag import stokes_speed
-from cases.solids_settings import G
 from settling_column import interface_fall_speed
 
 
@@ -85,8 +84,7 @@ def main():
             H0 = g.length_y - st["headspace"]
             top_speed = float(s["interface_speed_kynch"][-1])
             speed = interface_fall_speed(t, np.asarray(s["interface_height"]), H0, top_speed)
-            u_t = stokes_speed(st["diameter"], st["density"], st["fluid_density"], st["fluid_viscosity"], G)
-            sol = kynch.bed_riemann(nu0, st["nu_min"], u_t, st["rz_exponent"])
+            sol = kynch.bed_riemann(nu0, st["nu_min"], terminal_speed(st), st["rz_exponent"])
             history = r.fields("mass_fraction")
             tf, rows = np.asarray(history.times), np.asarray(history.data).mean(axis=1)
             z = g.y_centres
